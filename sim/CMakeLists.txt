@@ -12,5 +12,5 @@ add_subdirectory(bench)
 
 add_library(bubbles_sim INTERFACE)
 target_link_libraries(bubbles_sim INTERFACE
-  bubbles_core bubbles_backend bubbles_grid bubbles_pressure bubbles_levelset bubbles_scene bubbles_io
+  bubbles_core bubbles_backend bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_scene bubbles_io
   bubbles_solver bubbles_validation bubbles_bench)

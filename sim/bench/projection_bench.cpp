@@ -125,17 +125,30 @@ nlohmann::json run_projection_bench(const std::vector<Vec3i>& sizes, int repeats
                      {"density", settings.density},
                      {"smoother", "red-black Gauss-Seidel, 2 sweeps before and after"}};
   const float dt = 1.0f / 60.0f;
+  // The free-surface model, then the two-phase model (air solved too: every open cell an
+  // unknown, variable coefficients) at density ratios 10 and 1000.
+  struct Model {
+    const char* name;
+    float ratio;  // rho_water / rho_air; 0 for the free surface
+  };
+  const Model models[] = {{"free-surface", 0.0f}, {"two-phase", 10.0f}, {"two-phase", 1000.0f}};
   nlohmann::json rows = nlohmann::json::array();
   for (const Vec3i& res : sizes) {
-    const BenchTank t = make_bench_tank(res, dt);
+   const BenchTank t = make_bench_tank(res, dt);
+   int64_t open_cells = 0;
+   for (size_t n = 0; n < t.solids.solid.count(); ++n) open_cells += t.solids.solid[n] ? 0 : 1;
+   for (const Model& model : models) {
+    ProjectionSettings ms = settings;
+    ms.two_phase = model.ratio > 0;
+    if (ms.two_phase) ms.air_density = ms.density / model.ratio;
     PressureProjection proj;
     MacVelocity u = t.u;
-    ProjectionResult r = proj.project(t.g, t.solids, t.phi, dt, u, settings);  // warm-up (allocation)
+    ProjectionResult r = proj.project(t.g, t.solids, t.phi, dt, u, ms);  // warm-up (allocation)
     std::vector<double> seconds;
     for (int k = 0; k < repeats; ++k) {
       u = t.u;
       Stopwatch w;
-      r = proj.project(t.g, t.solids, t.phi, dt, u, settings);
+      r = proj.project(t.g, t.solids, t.phi, dt, u, ms);
       seconds.push_back(w.seconds());
     }
     std::sort(seconds.begin(), seconds.end());
@@ -143,8 +156,11 @@ nlohmann::json run_projection_bench(const std::vector<Vec3i>& sizes, int repeats
     const double bytes = proj.last_bytes_moved();
     const double gbs = bytes / best / 1e9;
     rows.push_back({{"res", {res.x, res.y, res.z}},
+                    {"model", model.name},
+                    {"density_ratio", ms.two_phase ? nlohmann::json(model.ratio) : nlohmann::json(nullptr)},
                     {"cells", res.volume()},
                     {"water_cells", t.water_cells},
+                    {"unknowns", ms.two_phase ? open_cells : t.water_cells},
                     {"seconds", {{"best", best}, {"median", median}, {"repeats", repeats}}},
                     {"iterations", r.iterations},
                     {"residual", r.residual},
@@ -153,6 +169,7 @@ nlohmann::json run_projection_bench(const std::vector<Vec3i>& sizes, int repeats
                     {"bytes_moved", bytes},
                     {"achieved_gbs", gbs},
                     {"fraction_of_triad", gbs / out["triad_gbs"].get<double>()}});
+   }
   }
   out["sizes"] = rows;
   return out;

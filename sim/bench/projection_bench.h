@@ -1,5 +1,5 @@
 #pragma once
-/// `bubbles bench projection`: timing of one free-surface pressure projection at a few
+/// `bubbles bench projection`: timing of one pressure projection (free surface and two-phase) at a few
 /// resolutions, set against the machine's memory bandwidth measured in the same run
 /// (STREAM triad), with a stated traffic model (docs/performance.md).
 #include <cstddef>
@@ -28,9 +28,11 @@ std::string cpu_model_name();
 
 /// Times `repeats` projections (after one untimed warm-up) per size on a tank about half
 /// full, with a wavy surface, a sphere obstacle and an open top; the velocity is one
-/// gravity step (1/60 s) plus a fixed-seed random perturbation of +-0.1 m/s. Returns
-/// {cpu_model, threads, l3_cache_mib, triad_array_mib, triad_gbs, bytes_model, settings, sizes: [{res, cells,
-/// water_cells, seconds: {best, median, repeats}, iterations, residual, converged, levels,
+/// gravity step (1/60 s) plus a fixed-seed random perturbation of +-0.1 m/s. Each size runs
+/// the free-surface model and the two-phase model at density ratios 10 and 1000. Returns
+/// {cpu_model, threads, l3_cache_mib, triad_array_mib, triad_gbs, bytes_model, settings, sizes: [{res, model,
+/// density_ratio (null for the free surface), cells, water_cells, unknowns,
+/// seconds: {best, median, repeats}, iterations, residual, converged, levels,
 /// bytes_moved, achieved_gbs, fraction_of_triad}, ...]}; achieved_gbs = bytes_moved over
 /// the best time (GB/s), fraction_of_triad = achieved_gbs / triad_gbs.
 nlohmann::json run_projection_bench(const std::vector<Vec3i>& sizes, int repeats);

@@ -54,9 +54,12 @@ struct MacVelocity {
 
 /// Walls, in the order -x, +x, -y, +y, -z, +z.
 enum class WallType : uint8_t {
-  Closed,  ///< solid wall: no flow through it (free slip)
-  Open     ///< open to air: pressure 0 outside, fluid may leave
+  Closed,  ///< solid wall: no flow through it (free slip: no shear stress)
+  Open,    ///< open to air: pressure 0 outside, fluid may leave
+  NoSlip   ///< solid wall: no flow through it and zero tangential velocity (viscosity)
 };
+/// True for walls fluid cannot cross (Closed and NoSlip).
+inline constexpr bool wall_is_solid(WallType w) { return w != WallType::Open; }
 /// Index of the wall on side `side` (0 = min, 1 = max) of axis a.
 inline constexpr int wall_index(int a, int side) { return 2 * a + side; }
 
@@ -71,8 +74,8 @@ struct SolidBoundary {
   /// cell); its velocity is then the solid's, 0 for static solids.
   bool face_blocked(const GridDesc& g, int a, int i, int j, int k) const {
     const int n = a == 0 ? i : (a == 1 ? j : k);
-    if (n == 0) return walls[wall_index(a, 0)] == WallType::Closed;
-    if (n == g.res[a]) return walls[wall_index(a, 1)] == WallType::Closed;
+    if (n == 0) return wall_is_solid(walls[wall_index(a, 0)]);
+    if (n == g.res[a]) return wall_is_solid(walls[wall_index(a, 1)]);
     const Vec3i o = axis_offset(a);
     return cell_solid(i, j, k) || cell_solid(i - o.x, j - o.y, k - o.z);
   }

@@ -20,6 +20,19 @@ inline float gs_cell(const float* x, const float* b, float d, float off, int64_t
   return (b[c] + off * s) / d;
 }
 
+/// Per-face coefficients of a variable level: cx[c] couples c-1 and c, and so on.
+struct FaceCoefs {
+  const float* cx;
+  const float* cy;
+  const float* cz;
+  explicit FaceCoefs(const PoissonLevel& L) : cx(L.coef[0].data()), cy(L.coef[1].data()), cz(L.coef[2].data()) {}
+  /// sum over the 6 faces of coef_f x_n.
+  float neighbour_sum(const float* x, int64_t c, int64_t sy, int64_t sz) const {
+    return cx[c] * x[c - 1] + cx[c + 1] * x[c + 1] + cy[c] * x[c - sy] + cy[c + sy] * x[c + sy] + cz[c] * x[c - sz] +
+           cz[c + sz] * x[c + sz];
+  }
+};
+
 /// Red-black Gauss-Seidel on one x-row r for one colour (cells of the other colour are
 /// only read).
 inline void gs_row(PoissonLevel& L, int colour, int64_t r) {
@@ -29,6 +42,14 @@ inline void gs_row(PoissonLevel& L, int colour, int64_t r) {
   const float* d = L.diag.data();
   const int j = int(r % lay.res.y), k = int(r / lay.res.y);
   const int64_t base = lay.row_start(r);
+  if (L.variable) {
+    const FaceCoefs f(L);
+    for (int i = first_of_colour(colour, j, k); i < lay.res.x; i += 2) {
+      const int64_t c = base + i;
+      if (d[c] != 0.0f) x[c] = (b[c] + f.neighbour_sum(x, c, lay.sy, lay.sz)) / d[c];
+    }
+    return;
+  }
   for (int i = first_of_colour(colour, j, k); i < lay.res.x; i += 2) {
     const int64_t c = base + i;
     if (d[c] != 0.0f) x[c] = gs_cell(x, b, d[c], L.off, c, lay.sy, lay.sz);
@@ -91,6 +112,17 @@ void residual(PoissonLevel& L) {
   const float off = L.off;
   const int nx = lay.res.x;
   const int64_t sy = lay.sy, sz = lay.sz;
+  if (L.variable) {
+    const FaceCoefs f(L);
+    for_rows(lay, [&](int64_t r) {
+      const int64_t base = lay.row_start(r);
+      for (int i = 0; i < nx; ++i) {
+        const int64_t c = base + i;
+        res[c] = d[c] != 0.0f ? b[c] - (d[c] * x[c] - f.neighbour_sum(x, c, sy, sz)) : 0.0f;
+      }
+    });
+    return;
+  }
   for_rows(lay, [&](int64_t r) {
     const int64_t base = lay.row_start(r);
     for (int i = 0; i < nx; ++i) {
@@ -246,9 +278,38 @@ void prolong_add(PoissonLevel& F, const PoissonLevel& C) {
   });
 }
 
+/// Diagonal of a coarse level: the sum of the face weights weight(a, face) (face = the
+/// padded index of the face's upper cell) towards fluid and Dirichlet neighbours; a
+/// Dirichlet neighbour at its cell centre counts like a fluid one, a Dirichlet ghost
+/// outside an open wall sits on the wall (half a cell away: twice the weight), Neumann
+/// adds nothing. Non-fluid cells get 0.
+template <class Weight>
+void coarse_diagonal(PoissonLevel& C, Weight&& weight) {
+  const PaddedLayout& cl = C.layout;
+  const int64_t stride[3] = {1, cl.sy, cl.sz};
+  for_rows(cl, [&](int64_t r) {
+    const int J = int(r % cl.res.y), K = int(r / cl.res.y);
+    for (int I = 0; I < cl.res.x; ++I) {
+      const int64_t c = cl.index(I, J, K);
+      if (C.type[size_t(c)] != kFluid) { C.diag[size_t(c)] = 0.0f; continue; }
+      const int idx[3] = {I, J, K};
+      float d = 0.0f;
+      for (int a = 0; a < 3; ++a)
+        for (int side = 0; side < 2; ++side) {
+          const int64_t nb = c + (side ? stride[a] : -stride[a]);
+          if (C.type[size_t(nb)] == kNeumann) continue;
+          const bool ghost = side ? idx[a] == cl.res[a] - 1 : idx[a] == 0;
+          d += (ghost ? 2.0f : 1.0f) * weight(a, side ? nb : c);
+        }
+      C.diag[size_t(c)] = d;
+    }
+  });
+}
+
 }  // namespace
 
-void MultigridPreconditioner::resize(Vec3i res, const std::array<bool, 6>& open, const MultigridSettings& s) {
+void MultigridPreconditioner::resize(Vec3i res, const std::array<bool, 6>& open, const MultigridSettings& s,
+                                     bool variable) {
   BUBBLES_CHECK_GT(res.volume(), 0);
   BUBBLES_CHECK_GE(s.sweeps, 1);
   BUBBLES_CHECK_GE(s.coarsest_max_dim, 2);
@@ -284,6 +345,11 @@ void MultigridPreconditioner::resize(Vec3i res, const std::array<bool, 6>& open,
       for (int a = 0; a < 3; ++a) L.axis_coef[size_t(a)] = F.axis_coef[size_t(a)] * (F.coarsened[size_t(a)] ? 0.25f : 1.0f);
     }
     for (int a = 0; a < 3; ++a) L.coarsened[size_t(a)] = l + 1 < sizes.size() && sizes[l][a] > 1;
+    L.variable = variable;
+    for (auto& c : L.coef) {
+      if (variable) c.resize(size_t(L.layout.count), 0.0f);
+      else std::vector<float>().swap(c);
+    }
   }
   // Traffic model (docs/performance.md): each array a kernel touches counted once per
   // pass over the interior cells (4 B per float); stencil neighbours assumed cached.
@@ -292,8 +358,9 @@ void MultigridPreconditioner::resize(Vec3i res, const std::array<bool, 6>& open,
   for (size_t l = 0; l + 1 < levels_.size(); ++l) {
     const double n = double(levels_[l].layout.cells()), nc = double(levels_[l + 1].layout.cells());
     const int colour_sweeps = (2 * nu - 1) + 2 * nu;  // after the first red-from-zero sweep
-    bytes += 12.0 * n + 16.0 * n * colour_sweeps;     // sweeps: read b, diag, x; write x
-    bytes += 16.0 * n;                                // residual: read x, b, diag; write res
+    const double coef = variable ? 12.0 * n : 0.0;    // variable: 3 face coefficients per pass
+    bytes += 12.0 * n + (16.0 * n + coef) * colour_sweeps;  // sweeps: read b, diag, x; write x
+    bytes += 16.0 * n + coef;                         // residual: read x, b, diag; write res
     bytes += 8.0 * n + 8.0 * nc;                      // restriction: res, fold; coarse diag, b
     bytes += 16.0 * n + 4.0 * nc;                     // prolongation: x (r/w), diag, fold; coarse x
   }
@@ -349,28 +416,54 @@ void MultigridPreconditioner::build_coarse_level(size_t l) {
       C.type[size_t(cl.index(I, J, K))] = any_dirichlet ? kDirichlet : (any_fluid ? kFluid : kNeumann);
     }
   });
-  // Coarse operator: 7-point Laplacian with coefficient (dx/H_a)^2 per axis; a Dirichlet
-  // neighbour at its cell centre counts like a fluid one, a Dirichlet ghost outside an open
-  // wall sits on the wall (half a cell away: twice the coefficient), Neumann adds nothing.
-  for_rows(cl, [&](int64_t r) {
-    const int J = int(r % cl.res.y), K = int(r / cl.res.y);
-    for (int I = 0; I < cl.res.x; ++I) {
-      const int64_t c = cl.index(I, J, K);
-      if (C.type[size_t(c)] != kFluid) { C.diag[size_t(c)] = 0.0f; continue; }
-      const int idx[3] = {I, J, K};
-      const int64_t stride[3] = {1, cl.sy, cl.sz};
-      float d = 0.0f;
-      for (int a = 0; a < 3; ++a)
-        for (int side = 0; side < 2; ++side) {
-          const int64_t nb = c + (side ? stride[a] : -stride[a]);
-          const uint8_t t = C.type[size_t(nb)];
-          if (t == kNeumann) continue;
-          const bool ghost = side ? idx[a] == cl.res[a] - 1 : idx[a] == 0;
-          d += (ghost ? 2.0f : 1.0f) * C.axis_coef[size_t(a)];
+  if (C.variable) {
+    build_coarse_coefficients(l);
+    return;
+  }
+  // Coarse operator: 7-point Laplacian with coefficient (dx/H_a)^2 per axis.
+  coarse_diagonal(C, [&](int a, int64_t) { return C.axis_coef[size_t(a)]; });
+}
+
+void MultigridPreconditioner::build_coarse_coefficients(size_t l) {
+  const PoissonLevel& F = levels_[l - 1];
+  PoissonLevel& C = levels_[l];
+  const PaddedLayout& fl = F.layout;
+  const PaddedLayout& cl = C.layout;
+  // Face of axis a at coarse (I,J,K) (between coarse cells I-1 and I along a): the mean of
+  // the open (non-zero) fine faces on the same plane covering it, times 1/4. Faces on the domain boundary
+  // (I = 0 or I = res) are included: their conductance enters the Dirichlet ghost weight.
+  for (int a = 0; a < 3; ++a) {
+    const Vec3i o = axis_offset(a);
+    const Vec3i n = cl.res + o;  // coarse face counts along each axis
+    float* cc = C.coef[size_t(a)].data();
+    const float* fc = F.coef[size_t(a)].data();
+    for_rows(n.y, n.z, [&](int64_t r) {
+      const int J = int(r % n.y), K = int(r / n.y);
+      for (int I = 0; I < n.x; ++I) {
+        const int idx[3] = {I, J, K};
+        int lo[3], hi[3];
+        for (int b = 0; b < 3; ++b) {
+          if (b == a) {
+            // The fine face plane: 2I when coarsened (clipped to the fine face count).
+            const int f = F.coarsened[size_t(b)] ? std::min(2 * idx[b], fl.res[b]) : idx[b];
+            lo[b] = hi[b] = f;
+          } else {
+            child_range(idx[b], F.coarsened[size_t(b)], fl.res[b], lo[b], hi[b]);
+          }
         }
-      C.diag[size_t(c)] = d;
-    }
-  });
+        float sum = 0.0f;
+        int count = 0;
+        for (int k = lo[2]; k <= hi[2]; ++k)
+          for (int j = lo[1]; j <= hi[1]; ++j)
+            for (int i = lo[0]; i <= hi[0]; ++i) {
+              const float w = fc[fl.index(i, j, k)];
+              if (w > 0.0f) sum += w, ++count;  // blocked faces (0) do not thin the mean
+            }
+        cc[cl.index(I, J, K)] = count ? 0.25f * sum / float(count) : 0.0f;
+      }
+    });
+  }
+  coarse_diagonal(C, [&](int a, int64_t face) { return C.coef[size_t(a)][size_t(face)]; });
 }
 
 void MultigridPreconditioner::build_fold(size_t l) {
@@ -414,11 +507,14 @@ void MultigridPreconditioner::factor_coarsest() {
   chol_.assign(n * n, 0.0);
   coarse_rhs_.assign(n, 0.0);
   // Dense A of the coarsest fluid cells (neighbours of a cell appear in index order).
+  const int64_t stride[3] = {1, cl.sy, cl.sz};
   for (size_t p = 0; p < n; ++p) {
     chol_[p * n + p] = double(C.diag[size_t(coarse_cells_[p])]);
     for (size_t q = 0; q < p; ++q) {
       const int64_t d = coarse_cells_[p] - coarse_cells_[q];
-      if (d == 1 || d == cl.sy || d == cl.sz) chol_[p * n + q] = -double(C.off);
+      for (int a = 0; a < 3; ++a)
+        if (d == stride[a])  // q is p's lower neighbour along a: the face at p
+          chol_[p * n + q] = -double(C.variable ? C.coef[size_t(a)][size_t(coarse_cells_[p])] : C.off);
     }
   }
   // In-place Cholesky A = L L^T (lower triangle). Every coarse fluid component touches a

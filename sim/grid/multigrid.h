@@ -93,9 +93,17 @@ enum class PoissonCell : uint8_t {
 /// One level: (A x)_c = diag_c x_c - off * sum_{6 neighbours n} x_n on fluid cells, with
 /// x = 0 on every non-fluid cell, so Dirichlet neighbours only add to diag and Neumann
 /// neighbours add nothing. Dimensionless (the fine level is dx^2 times the Laplacian).
+/// With variable coefficients (div(beta grad p), the two-phase projection) the constant
+/// `off` is replaced per face: (A x)_c = diag_c x_c - sum_faces coef_f x_n.
 struct PoissonLevel {
   PaddedLayout layout;
   float off = 1.0f;                ///< off-diagonal magnitude: 4^-level (Galerkin scaling)
+  bool variable = false;           ///< per-face coefficients in `coef` instead of `off`
+  /// Variable coefficients only: coef[a][c] >= 0 is the off-diagonal magnitude of the face
+  /// between padded cells c - stride_a and c (stride 1, sy, sz). Faces next to Neumann
+  /// cells may hold anything (never read); faces to Dirichlet cells hold the face's
+  /// conductance (used when coarsening; the Dirichlet weight itself is in diag).
+  std::array<std::vector<float>, 3> coef;
   std::array<float, 3> axis_coef{1.0f, 1.0f, 1.0f};  ///< (dx / H_a)^2 per axis on this level
   std::array<bool, 3> coarsened{}; ///< axes halved when going from this level to the next
   std::vector<uint8_t> type;       ///< PoissonCell per element
@@ -119,14 +127,17 @@ class MultigridPreconditioner {
  public:
   /// Sizes the hierarchy for a fine grid of `res` cells; reallocates only on change.
   /// `open` marks open walls (-x,+x,-y,+y,-z,+z): Dirichlet 0 outside them on every level.
-  void resize(Vec3i res, const std::array<bool, 6>& open, const MultigridSettings& s = {});
+  /// `variable`: per-face coefficients (PoissonLevel::coef) on every level.
+  void resize(Vec3i res, const std::array<bool, 6>& open, const MultigridSettings& s = {}, bool variable = false);
   /// The fine level: the caller fills `type` and `diag` (ghosts: Dirichlet outside open
-  /// walls, Neumann otherwise), then calls build().
+  /// walls, Neumann otherwise), and `coef` when variable, then calls build().
   PoissonLevel& fine() { return levels_.front(); }
   const PoissonLevel& fine() const { return levels_.front(); }
   /// Derives the coarse levels from the fine types (a coarse cell is Dirichlet if any
   /// child is, else fluid if any child is, else Neumann, as McAdams et al. 2010) and
-  /// factors the coarsest level (dense Cholesky).
+  /// factors the coarsest level (dense Cholesky). Variable coefficients coarsen as the
+  /// mean of the fine faces covering each coarse face, times 1/4 (the same Galerkin
+  /// scaling as `off`); a Dirichlet ghost outside an open wall weighs twice its face.
   void build();
   /// z = M^{-1} r: one V-cycle from a zero guess. r is a padded fine array, 0 outside
   /// fluid; returns the fine-level solution (padded, float, 0 outside fluid), valid
@@ -143,6 +154,7 @@ class MultigridPreconditioner {
  private:
   void vcycle(size_t l);
   void build_coarse_level(size_t l);
+  void build_coarse_coefficients(size_t l);
   void build_fold(size_t l);
   void factor_coarsest();
   void solve_coarsest();

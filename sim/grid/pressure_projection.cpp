@@ -5,6 +5,8 @@
 #include <string>
 #include "sim/core/error.h"
 #include "sim/core/parallel.h"
+#include "sim/grid/curvature.h"
+#include "sim/grid/two_phase.h"
 
 namespace bubbles {
 namespace {
@@ -34,6 +36,31 @@ inline float face_weight(uint8_t k, float phi_w, float phi_n) {
     case kPinned: return 1.0f;  // a water cell whose pressure is the gauge 0: theta = 1
     default: return 0.0f;
   }
+}
+
+/// Net outflow (m/s) of cell (i,j,k): the sum over its faces of the outward velocity.
+inline double net_outflow(const MacVelocity& u, int i, int j, int k) {
+  return double(u[0](i + 1, j, k)) - u[0](i, j, k) + double(u[1](i, j + 1, k)) - u[1](i, j, k) +
+         double(u[2](i, j, k + 1)) - u[2](i, j, k);
+}
+
+/// Calls f(c, i, j, k) for every interior unknown (kWater) cell of a padded layout, in
+/// parallel over rows; every other interior cell gets diag = 0 and b = 0.
+template <class F>
+void for_each_unknown(const PaddedLayout& l, const std::vector<uint8_t>& kind, float* diag, double* b, F&& f) {
+  for_rows(l, [&](int64_t r) {
+    const int j = int(r % l.res.y), k = int(r / l.res.y);
+    const int64_t base = l.row_start(r);
+    for (int i = 0; i < l.res.x; ++i) {
+      const int64_t c = base + i;
+      if (kind[size_t(c)] != kWater) {
+        diag[c] = 0.0f;
+        b[c] = 0.0;
+        continue;
+      }
+      f(c, i, j, k);
+    }
+  });
 }
 
 // Traffic model (bytes per interior cell and pass, docs/performance.md): every array a
@@ -70,20 +97,36 @@ void PressureProjection::classify(const GridDesc& g, const SolidBoundary& solids
       }
   const bool has_solid = solids.solid.count() != 0;
   if (has_solid) BUBBLES_CHECK(solids.solid.size() == g.res);
+  // Two-phase: air is solved too, so every open cell is an unknown.
+  const bool all = two_phase_;
   for_rows(l, [&](int64_t r) {
     const int j = int(r % l.res.y), k = int(r / l.res.y);
     const int64_t base = l.row_start(r);
     for (int i = 0; i < l.res.x; ++i) {
       const bool solid = has_solid && solids.solid(i, j, k) != 0;
-      kind_[size_t(base + i)] = solid ? kSolid : (phi(i, j, k) < 0.0f ? kWater : kAir);
+      kind_[size_t(base + i)] = solid ? kSolid : ((all || phi(i, j, k) < 0.0f) ? kWater : kAir);
     }
   });
 }
 
-void PressureProjection::assemble(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
+double PressureProjection::jump(float phi0, float phi1, float kappa0, float kappa1) const {
+  if (sigma_scale_ == 0 || (phi0 < 0.0f) == (phi1 < 0.0f)) return 0.0;
+  const float t = phi0 / (phi0 - phi1);  // crossing, in cell widths from cell 0
+  const double kappa = double(kappa0) + double(t) * (double(kappa1) - double(kappa0));
+  // p_water - p_air = sigma kappa: water -> air drops by sigma kappa, air -> water gains it.
+  return (phi0 < 0.0f ? -1.0 : 1.0) * sigma_scale_ * kappa;
+}
+
+double PressureProjection::surface_value(float phi_w, float phi_a, float kappa_w, float kappa_a) const {
+  if (sigma_scale_ == 0) return 0.0;
+  const float t = ghost_fluid_theta(phi_w, phi_a);
+  return sigma_scale_ * (double(kappa_w) + double(t) * (double(kappa_a) - double(kappa_w)));
+}
+
+void PressureProjection::zero_blocked_faces(const GridDesc& g, MacVelocity& u) {
+  // Blocked faces carry the static solid's velocity, 0 (no-through flow).
   const PaddedLayout& l = layout_;
   const int64_t stride[3] = {1, l.sy, l.sz};
-  // Blocked faces carry the static solid's velocity, 0 (no-through flow).
   for (int a = 0; a < 3; ++a) {
     Array3f& ua = u[a];
     const Vec3i fr = g.face_res(a);
@@ -95,42 +138,104 @@ void PressureProjection::assemble(const GridDesc& g, const Array3f& phi, MacVelo
       }
     });
   }
+}
+
+void PressureProjection::assemble_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
+  const PaddedLayout& l = layout_;
+  const int64_t stride[3] = {1, l.sy, l.sz};
+  zero_blocked_faces(g, u);
+  PoissonLevel& F = mg_.fine();
+  uint8_t* role = F.type.data();
+  for (int64_t c = 0; c < l.count; ++c) role[c] = poisson_role(kind_[size_t(c)]);  // ghosts too
+  const PhaseProperties m{rho_water_, rho_air_, 0.0f, 0.0f};
+  // Face coefficients w_f of eq. (P3) on every face of the padded grid that has an
+  // interior cell on one side: 0 next to a solid, the face's own conductance (one cell's
+  // density) towards an open ghost.
+  for (int a = 0; a < 3; ++a) {
+    float* coef = F.coef[size_t(a)].data();
+    const Vec3i fr = g.face_res(a);
+    const Vec3i o = axis_offset(a);
+    for_rows(fr.y, fr.z, [&](int64_t r) {
+      const int j = int(r % fr.y), k = int(r / fr.y);
+      for (int i = 0; i < fr.x; ++i) {
+        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
+        const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
+        float w = 0.0f;
+        if (k0 != kSolid && k1 != kSolid) {
+          const bool in0 = k0 != kOpen, in1 = k1 != kOpen;  // interior cells
+          const float p0 = in0 ? phi(i - o.x, j - o.y, k - o.z) : phi(i, j, k);
+          const float p1 = in1 ? phi(i, j, k) : p0;
+          w = rho_water_ / face_density(p0, p1, m);
+        }
+        coef[c1] = w;
+      }
+    });
+  }
+  // Eq. (P3): diagonal, right side with the jumps.
+  float* diag = F.diag.data();
+  double* b = r_.data();
+  const float* cf[3] = {F.coef[0].data(), F.coef[1].data(), F.coef[2].data()};
+  const bool st = sigma_scale_ != 0;
+  for_each_unknown(l, kind_, diag, b, [&](int64_t c, int i, int j, int k) {
+    const int idx[3] = {i, j, k};
+    float d = 0.0f, e = 0.0f;
+    double jumps = 0.0;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        const int64_t nb = c + (side ? stride[a] : -stride[a]);
+        const uint8_t kn = kind_[size_t(nb)];
+        if (kn == kSolid) continue;
+        const float w = cf[a][side ? nb : c];
+        if (kn == kOpen) {
+          d += w / kOpenWallTheta;
+          e += w * (1.0f / kOpenWallTheta - 1.0f);
+          continue;
+        }
+        d += w;
+        if (st) {
+          int q[3] = {idx[0], idx[1], idx[2]};
+          q[a] += side ? 1 : -1;
+          jumps += double(w) * jump(phi(i, j, k), phi(q[0], q[1], q[2]), kappa_(i, j, k), kappa_(q[0], q[1], q[2]));
+        }
+      }
+    diag[c] = d;
+    excess_[size_t(c)] = e;
+    b[c] = -net_outflow(u, i, j, k) - jumps;
+  });
+}
+
+void PressureProjection::assemble(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
+  const PaddedLayout& l = layout_;
+  const int64_t stride[3] = {1, l.sy, l.sz};
+  zero_blocked_faces(g, u);
   // Eq. (P1): diagonal sum of face weights, right side minus the net outflow (m/s).
   PoissonLevel& F = mg_.fine();
   float* diag = F.diag.data();
   uint8_t* role = F.type.data();
   double* b = r_.data();
   for (int64_t c = 0; c < l.count; ++c) role[c] = poisson_role(kind_[size_t(c)]);  // ghosts too
-  for_rows(l, [&](int64_t r) {
-    const int j = int(r % l.res.y), k = int(r / l.res.y);
-    const int64_t base = l.row_start(r);
-    for (int i = 0; i < l.res.x; ++i) {
-      const int64_t c = base + i;
-      if (kind_[size_t(c)] != kWater) {
-        diag[c] = 0.0f;
-        b[c] = 0.0;
-        continue;
-      }
-      const float phi_c = phi(i, j, k);
-      const int idx[3] = {i, j, k};
-      float d = 0.0f;
-      for (int a = 0; a < 3; ++a)
-        for (int side = 0; side < 2; ++side) {
-          const int64_t nb = c + (side ? stride[a] : -stride[a]);
-          const uint8_t kn = kind_[size_t(nb)];
-          float phi_n = 0.0f;
-          if (kn == kAir) {
-            int q[3] = {idx[0], idx[1], idx[2]};
-            q[a] += side ? 1 : -1;
-            phi_n = phi(q[0], q[1], q[2]);
-          }
-          d += face_weight(kn, phi_c, phi_n);
+  for_each_unknown(l, kind_, diag, b, [&](int64_t c, int i, int j, int k) {
+    const float phi_c = phi(i, j, k);
+    const int idx[3] = {i, j, k};
+    float d = 0.0f;
+    double dirichlet = 0.0;  // sum of w x_I over air faces (surface tension)
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) {
+        const int64_t nb = c + (side ? stride[a] : -stride[a]);
+        const uint8_t kn = kind_[size_t(nb)];
+        float phi_n = 0.0f;
+        int q[3] = {idx[0], idx[1], idx[2]};
+        if (kn == kAir) {
+          q[a] += side ? 1 : -1;
+          phi_n = phi(q[0], q[1], q[2]);
         }
-      diag[c] = d;
-      const double out = double(u[0](i + 1, j, k)) - u[0](i, j, k) + double(u[1](i, j + 1, k)) - u[1](i, j, k) +
-                         double(u[2](i, j, k + 1)) - u[2](i, j, k);
-      b[c] = -out;
-    }
+        const float w = face_weight(kn, phi_c, phi_n);
+        d += w;
+        if (kn == kAir && sigma_scale_ != 0)
+          dirichlet += double(w) * surface_value(phi_c, phi_n, kappa_(i, j, k), kappa_(q[0], q[1], q[2]));
+      }
+    diag[c] = d;
+    b[c] = -net_outflow(u, i, j, k) + dirichlet;
   });
 }
 
@@ -232,14 +337,22 @@ void PressureProjection::update_velocity(const GridDesc& g, const Array3f& phi, 
           ua(i, j, k) -= float(x[c1] - x[c0]);
           set = 1;
         } else if (k0 == kWater) {
+          const float phi_w = phi(i - o.x, j - o.y, k - o.z);
           const float phi_n = k1 == kAir ? phi(i, j, k) : 0.0f;
-          const float w = face_weight(k1, phi(i - o.x, j - o.y, k - o.z), phi_n);
-          ua(i, j, k) -= float((0.0 - x[c0]) * w);
+          const float w = face_weight(k1, phi_w, phi_n);
+          const double xi = (k1 == kAir && sigma_scale_ != 0)
+                                ? surface_value(phi_w, phi_n, kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k))
+                                : 0.0;
+          ua(i, j, k) -= float((xi - x[c0]) * w);
           set = 1;
         } else if (k1 == kWater) {
+          const float phi_w = phi(i, j, k);
           const float phi_n = k0 == kAir ? phi(i - o.x, j - o.y, k - o.z) : 0.0f;
-          const float w = face_weight(k0, phi(i, j, k), phi_n);
-          ua(i, j, k) -= float((x[c1] - 0.0) * w);
+          const float w = face_weight(k0, phi_w, phi_n);
+          const double xi = (k0 == kAir && sigma_scale_ != 0)
+                                ? surface_value(phi_w, phi_n, kappa_(i, j, k), kappa_(i - o.x, j - o.y, k - o.z))
+                                : 0.0;
+          ua(i, j, k) -= float((x[c1] - xi) * w);
           set = 1;
         }
         valid(i, j, k) = set;
@@ -248,6 +361,46 @@ void PressureProjection::update_velocity(const GridDesc& g, const Array3f& phi, 
   }
   // Pressure (Pa) = x rho dx / dt.
   parallel_for_3d(g.res, [&](int i, int j, int k) { pressure_(i, j, k) = float(x[l.index(i, j, k)] * double(scale)); });
+}
+
+void PressureProjection::update_velocity_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
+  // Eq. (P3) update: u -= w_f (x_n - x_c - J) on every face between open cells; the open
+  // ghost holds p = 0 on the wall plane (weight w / theta_open).
+  const PaddedLayout& l = layout_;
+  const int64_t stride[3] = {1, l.sy, l.sz};
+  const double* x = x_.data();
+  const bool st = sigma_scale_ != 0;
+  for (int a = 0; a < 3; ++a) {
+    Array3f& ua = u[a];
+    Array3u8& valid = face_valid_[size_t(a)];
+    const float* coef = mg_.fine().coef[size_t(a)].data();
+    const Vec3i fr = g.face_res(a);
+    const Vec3i o = axis_offset(a);
+    for_rows(fr.y, fr.z, [&](int64_t r) {
+      const int j = int(r % fr.y), k = int(r / fr.y);
+      for (int i = 0; i < fr.x; ++i) {
+        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
+        const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
+        if (k0 == kSolid || k1 == kSolid) {
+          valid(i, j, k) = 0;
+          continue;
+        }
+        const double w = coef[c1];
+        double dx = 0.0;  // x_1 - x_0 - J_{0->1}
+        if (k0 == kOpen) {
+          dx = x[c1] / kOpenWallTheta;
+        } else if (k1 == kOpen) {
+          dx = -x[c0] / kOpenWallTheta;
+        } else {
+          dx = x[c1] - x[c0];
+          if (st)
+            dx -= jump(phi(i - o.x, j - o.y, k - o.z), phi(i, j, k), kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k));
+        }
+        ua(i, j, k) -= float(w * dx);
+        valid(i, j, k) = 1;
+      }
+    });
+  }
 }
 
 ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBoundary& solids, const Array3f& phi,
@@ -268,21 +421,32 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
     p_.assign(n, 0.0);
     q_.assign(n, 0.0);
     pressure_.resize(g.res, 0.0f);
+    excess_.assign(n, 0.0f);
     for (int a = 0; a < 3; ++a) face_valid_[size_t(a)].resize(g.face_res(a), 0);
   }
   std::array<bool, 6> open{};
   for (int w = 0; w < 6; ++w) open[size_t(w)] = solids.walls[size_t(w)] == WallType::Open && !(slab && w >= 4);
-  mg_.resize(g.res, open, mg_settings_);
+  two_phase_ = s.two_phase;
+  rho_water_ = s.density;
+  rho_air_ = s.air_density;
+  if (two_phase_) BUBBLES_CHECK_GT(s.air_density, 0.0f);
+  mg_.resize(g.res, open, mg_settings_, two_phase_);
+  sigma_scale_ = s.surface_tension > 0 ? double(s.surface_tension) * dt / (double(s.density) * g.dx) : 0.0;
+  if (sigma_scale_ != 0) level_set_curvature(g, phi, kappa_);
 
   const PaddedLayout& l = layout_;
   const double cells = double(l.cells());
   classify(g, solids, phi, slab);
-  assemble(g, phi, u);
+  if (two_phase_) assemble_two_phase(g, phi, u);
+  else assemble(g, phi, u);
   pin_enclosed_regions();
   mg_.build();
   // x and p need no clearing: their ghosts are never written, the first iteration sets
   // x = alpha p and p = z on every interior cell.
-  bytes_ = kSetupBytesPerCell * cells;
+  // Two-phase: the face coefficients are written once, read by the update and by every
+  // CG matrix product (3 floats per cell).
+  const double coef_bytes = two_phase_ ? 12.0 * cells : 0.0;
+  bytes_ = kSetupBytesPerCell * cells + 2.0 * coef_bytes;
 
   const int nx = l.res.x;
   const int64_t sy = l.sy, sz = l.sz;
@@ -291,6 +455,9 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
   double* p = p_.data();
   double* q = q_.data();
   const float* diag = mg_.fine().diag.data();
+  const float* cx = mg_.fine().coef[0].data();  // two-phase face coefficients
+  const float* cy = mg_.fine().coef[1].data();
+  const float* cz = mg_.fine().coef[2].data();
 
   ProjectionResult result;
   const double bmax = row_max(l, rows_, [&](int64_t row) {
@@ -329,6 +496,24 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
       const double pq = row_sum(l, rows_, [&](int64_t row) {
         const int64_t base = l.row_start(row);
         double acc = 0;
+        if (two_phase_) {
+          // In difference form, sum_f w_f (p_c - p_n) + excess_c p_c: the float diagonal
+          // (the sum of up to six coefficients spanning 1..1000) is off by ~1e-7 of
+          // itself, which times the large hydrostatic pressure level breaks the balance
+          // of a fluid at rest; differences keep each row summing to its Dirichlet part.
+          const float* ex = excess_.data();
+          for (int i = 0; i < nx; ++i) {
+            const int64_t c = base + i;
+            const double pc = p[c];
+            const double s6 = double(cx[c]) * (pc - p[c - 1]) + double(cx[c + 1]) * (pc - p[c + 1]) +
+                              double(cy[c]) * (pc - p[c - sy]) + double(cy[c + sy]) * (pc - p[c + sy]) +
+                              double(cz[c]) * (pc - p[c - sz]) + double(cz[c + sz]) * (pc - p[c + sz]);
+            const double qc = diag[c] != 0.0f ? s6 + double(ex[c]) * pc : 0.0;
+            q[c] = qc;
+            acc += p[c] * qc;
+          }
+          return acc;
+        }
         for (int i = 0; i < nx; ++i) {
           const int64_t c = base + i;
           const double s6 = p[c - 1] + p[c + 1] + p[c - sy] + p[c + sy] + p[c - sz] + p[c + sz];
@@ -355,7 +540,7 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
         return m;
       });
       x_set = true;
-      bytes_ += kCgStepBytesPerCell * cells;
+      bytes_ += kCgStepBytesPerCell * cells + coef_bytes;
       rmax = std::max(rmax, pinned_residual());
       if (rmax <= target) break;
       z = mg_.apply(r);
@@ -382,7 +567,12 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
     result.converged = true;
   }
 
-  update_velocity(g, phi, u, s.density * g.dx / dt);
+  if (two_phase_) {
+    update_velocity_two_phase(g, phi, u);
+    parallel_for_3d(g.res, [&](int i, int j, int k) { pressure_(i, j, k) = float(x[l.index(i, j, k)] * double(s.density * g.dx / dt)); });
+  } else {
+    update_velocity(g, phi, u, s.density * g.dx / dt);
+  }
   return result;
 }
 

@@ -4,6 +4,14 @@
 /// Neumann (no flux) at solid faces, solved by multigrid-preconditioned CG
 /// (McAdams, Sifakis & Teran 2010; multigrid.h).
 ///
+/// Two-phase model (every non-solid cell an unknown; Liu, Fedkiw & Kang 2000):
+///   sum_f w_f (x_c - x_n) = -sum_f (+-) u*_f - sum_f w_f J_{c->n}                    (P3)
+///   w_f = rho_water / rho_f with rho_f of eq. (TP1), J_{c->n} = the pressure jump met
+///   going from c to n (scaled like x; 0 without surface tension), and the update
+///   u_f -= w_f (x_n - x_c - J_{c->n}) along +axis. The matrix stays SPD with
+///   coefficients varying by rho_water / rho_air (1000 for water/air), and the
+///   multigrid preconditioner runs in its variable-coefficient mode.
+///
 /// Discrete system (cells c in water, faces f of c, neighbour n across f):
 ///   sum_f  w_f (x_c - x_n) = -sum_f (+-) u*_f                                  (P1)
 ///   w_f = 1 for a water neighbour, 1/theta for an air neighbour (x_n = 0 at the
@@ -28,6 +36,15 @@ namespace bubbles {
 /// Solver settings of one projection.
 struct ProjectionSettings {
   float density = 1000;        ///< water density rho (kg/m^3)
+  /// Two-phase model: air (phi >= 0) is solved too, with the density jump treated by the
+  /// ghost-fluid method for the discontinuous coefficient (two_phase.h, eq. TP1).
+  bool two_phase = false;
+  float air_density = 1.2f;    ///< kg/m^3, two-phase only
+  /// Surface tension sigma (N/m), 0 = off: pressure jump p_water - p_air = sigma kappa at
+  /// phi = 0 (kappa from curvature.h), sharp through the ghost-fluid method (Kang, Fedkiw &
+  /// Liu 2000): a jump condition in the two-phase model, the Dirichlet value in the free
+  /// surface model.
+  float surface_tension = 0.0f;
   float tolerance = 1e-5f;     ///< relative residual ||r||_inf / ||b||_inf to reach
   int max_iterations = 200;    ///< CG iterations before giving up (converged = false)
 };
@@ -91,10 +108,25 @@ class PressureProjection {
 
  private:
   void classify(const GridDesc& g, const SolidBoundary& solids, const Array3f& phi, bool slab);
+  void zero_blocked_faces(const GridDesc& g, MacVelocity& u);
   void assemble(const GridDesc& g, const Array3f& phi, MacVelocity& u);
+  void assemble_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u);
+  /// Scaled pressure jump J met going from cell value phi0 to phi1 (kappa0, kappa1 their
+  /// curvatures): the two-phase jump of eq. (P3), 0 between cells of one phase.
+  double jump(float phi0, float phi1, float kappa0, float kappa1) const;
+  /// Scaled free-surface Dirichlet value sigma kappa at the interface between water cell
+  /// value phi_w (curvature kappa_w) and air cell phi_a (kappa_a).
+  double surface_value(float phi_w, float phi_a, float kappa_w, float kappa_a) const;
   void pin_enclosed_regions();
   double pinned_residual() const;
   void update_velocity(const GridDesc& g, const Array3f& phi, MacVelocity& u, float scale);
+  void update_velocity_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u);
+
+  bool two_phase_ = false;
+  float rho_water_ = 1000, rho_air_ = 1.2f;
+  double sigma_scale_ = 0;          ///< sigma dt / (rho_water dx): kappa (1/m) -> scaled jump
+  Array3f kappa_;                   ///< curvature (1/m) when surface tension is on
+  std::vector<float> excess_;       ///< two-phase: diagonal beyond sum of coefficients (open walls)
 
   PaddedLayout layout_;
   std::vector<uint8_t> kind_;       ///< CellKind per padded cell (pressure_projection.cpp)

@@ -17,6 +17,7 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
       {"max_velocity", s.max_speed},
       {"pressure_iterations_max", s.pressure_iterations_max},
       {"pressure_iterations_total", s.pressure_iterations_total},
+      {"viscosity_iterations_max", s.viscosity_iterations_max},
       {"pressure_residual_max", s.pressure_residual_max},
       {"escaped_particles", s.escaped_particles},
       {"backend", s.backend},

@@ -11,7 +11,24 @@
 ///                                                   as large as the domain's whole boundary)
 ///   particles = 2 * ppc * band * 32 B              (both signs; position, radius, sign and
 ///                                                   sort/reseed scratch; 0 when PLS is off)
-///   total     = grid + multigrid + particles
+/// What the two-phase model and the viscosity solve add, with
+///   F = (nx+1)*ny*nz + nx*(ny+1)*nz + nx*ny*(nz+1)        faces (one MacVelocity)
+///   E = nx*(ny+1)*(nz+1) + (nx+1)*ny*(nz+1) + (nx+1)*(ny+1)*nz   edges
+///   P = sum over multigrid levels l of (nx_l+2)*(ny_l+2)*(nz_l+2)   padded cells; level 0
+///       is the grid, each next level halves (rounding up) every axis with more than one
+///       cell while some axis has more than 4 (MultigridPreconditioner::resize)
+///   two_phase    = 3 floats * 4 B * P                 (variable-coefficient projection: one
+///                                                      coefficient per axis, every level)
+///   face_density = 4 B * F                            (face densities, eq. TP1 of
+///                                                      sim/grid/two_phase.h)
+///   viscosity    = 4 B * (4 * F + N + E)              (CG scratch: 4 face arrays; cell and
+///                                                      edge viscosities)
+///   curvature    = 4 B * N                            (surface tension: kappa per cell,
+///                                                      sim/grid/curvature.h)
+/// two_phase counts with model = two-phase; face_density with two-phase or the viscosity
+/// solve; viscosity with the viscosity solve (viscosity_solve_on()); curvature with
+/// surface_tension > 0.
+///   total = grid + multigrid + particles + two_phase + face_density + viscosity + curvature
 /// The loader allows total <= kMemoryFraction * physical memory.
 #include <cstdint>
 #include "sim/core/vec.h"
@@ -28,14 +45,32 @@ inline constexpr int kBytesPerParticle = 32;
 inline constexpr int kBandHalfWidth = 3;
 /// Share of physical memory a run may plan to use; the rest is left to the OS and caches.
 inline constexpr double kMemoryFraction = 0.8;
+/// Per-face projection coefficients per padded cell and multigrid level (two-phase model).
+inline constexpr int kCoefficientsPerPaddedCell = 3;
+/// Face-sized (MacVelocity) float scratch arrays of the viscosity solve.
+inline constexpr int kViscosityFaceArrays = 4;
+/// Multigrid coarsens while some axis has more cells than this (MultigridSettings default).
+inline constexpr int kMultigridCoarsestMaxDim = 4;
 
 /// The estimate, by part (bytes).
 struct MemoryEstimate {
   uint64_t grid = 0;
   uint64_t multigrid = 0;
   uint64_t particles = 0;
-  uint64_t total() const { return grid + multigrid + particles; }
+  uint64_t two_phase = 0;     ///< per-face projection coefficients on every multigrid level
+  uint64_t face_density = 0;  ///< one MacVelocity of face densities (kg/m^3)
+  uint64_t viscosity = 0;     ///< viscosity CG scratch, cell and edge viscosities
+  uint64_t curvature = 0;     ///< surface tension: level-set curvature per cell (1/m)
+  uint64_t total() const { return grid + multigrid + particles + two_phase + face_density + viscosity + curvature; }
 };
+
+/// True when the settings turn the implicit viscosity solve on: viscosity > 0, or the
+/// two-phase model with air_viscosity > 0 (the free-surface model ignores air_viscosity).
+bool viscosity_solve_on(const SolverSettings& solver);
+
+/// Padded cells (one ghost layer per side) summed over the multigrid levels of a grid of
+/// `res` cells: P of the formula above.
+uint64_t multigrid_padded_cells(Vec3i res);
 
 /// Estimated peak bytes of a run on a grid of `res` cells with these solver settings.
 MemoryEstimate estimate_run_memory(Vec3i res, const SolverSettings& solver);

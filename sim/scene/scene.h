@@ -18,6 +18,12 @@ enum class AdvectionScheme {
   MacCormack       ///< second order with the min/max clamp (Selle et al. 2008)
 };
 
+/// What the grid solves (paper §1, §3: "model only what a scene needs").
+enum class FluidModel {
+  FreeSurface,  ///< water only; air is a pressure-free void, velocity extrapolated into it
+  TwoPhase      ///< water and air both solved, variable density across the level set
+};
+
 /// Grid domain: a box in metres split into cubic cells.
 struct DomainDesc {
   Vec3f min{}, max{};                 ///< world box (m); max - min == res * dx
@@ -42,13 +48,21 @@ struct SolverSettings {
   float cfl = 1.0f;               ///< max cells a fluid element may cross per step
   float max_dt = 1.0f / 60.0f;    ///< upper bound on the step (s)
   AdvectionScheme advection = AdvectionScheme::MacCormack;
+  FluidModel model = FluidModel::FreeSurface;
   float density = 1000.0f;        ///< water density (kg/m^3)
+  float air_density = 1.2f;       ///< air density (kg/m^3); used by the two-phase model
+  float viscosity = 0.0f;         ///< water dynamic viscosity (Pa s); 0 with air 0: off
+  float air_viscosity = 0.0f;     ///< air dynamic viscosity (Pa s); two-phase model only
+  float surface_tension = 0.0f;   ///< water/air surface tension sigma (N/m); 0: off
   float pressure_tolerance = 1e-5f;   ///< relative residual of the pressure solve
   int pressure_max_iterations = 200;
   bool particle_level_set = true;     ///< Enright et al. 2002 correction on/off
   int pls_particles_per_cell = 16;    ///< per sign, seeded in the band
   int reinit_every = 1;               ///< reinitialise every N steps
   int extrapolation_layers = 4;       ///< cells of velocity extended into air
+  /// Global volume correction: after each step the level set is shifted so the water
+  /// volume stays at its start value (closed domains without sources only).
+  bool volume_correction = false;
 };
 
 /// Frame output.
@@ -66,6 +80,7 @@ struct Scene {
   uint64_t seed = 1;
   DomainDesc domain;
   std::vector<Shape> water;       ///< union of shapes = initial water
+  std::vector<Shape> air;         ///< union of shapes cut out of the initial water (air pockets)
   std::vector<Source> sources;
   std::vector<Shape> obstacles;   ///< static solids, voxelised at cell centres
   Vec3f gravity{0.0f, -9.81f, 0.0f};  ///< m/s^2

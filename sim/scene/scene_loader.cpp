@@ -223,7 +223,12 @@ void check_memory(const CheckedTable& domain, const Scene& scene, uint64_t budge
     msg << " has " << r.volume() << " cells, more than the " << kMaxCells << " that cell indices allow";
   } else {
     msg << " needs an estimated " << gib(m.total()) << " (grid " << gib(m.grid) << ", multigrid "
-        << gib(m.multigrid) << ", PLS particles " << gib(m.particles) << "), more than the " << gib(budget)
+        << gib(m.multigrid) << ", PLS particles " << gib(m.particles);
+    if (m.two_phase > 0) msg << ", two-phase coefficients " << gib(m.two_phase);
+    if (m.face_density > 0) msg << ", face densities " << gib(m.face_density);
+    if (m.viscosity > 0) msg << ", viscosity " << gib(m.viscosity);
+    if (m.curvature > 0) msg << ", curvature " << gib(m.curvature);
+    msg << "), more than the " << gib(budget)
         << " allowed";
     if (machine_budget)
       msg << " (" << int(kMemoryFraction * 100) << "% of this machine's " << gib(physical_memory_bytes()) << ")";
@@ -312,6 +317,17 @@ Scene load_scene_text(const std::string& text, const std::string& file_label, co
   if (scene.water.empty() && scene.sources.empty())
     throw InputError(file_label, 1, "water", "the scene has no [[water]] and no [[source]]: there is no water",
                      "at least one [[water]] or [[source]] table");
+  if (scene.solver.volume_correction) {
+    // The start volume is the target only when nothing enters or leaves.
+    const CheckedTable& solver = checked["solver"].front();
+    if (!scene.sources.empty())
+      solver.fail("volume_correction", "volume_correction = true with [[source]] inflow: the volume is meant to change",
+                  "false when the scene has a [[source]]");
+    for (WallType w : scene.domain.walls)
+      if (w == WallType::Open)
+        solver.fail("volume_correction", "volume_correction = true with an open wall: water may leave the domain",
+                    "false unless every [domain.walls] face is closed or no-slip");
+  }
   const bool machine = options.memory_budget_bytes == 0;
   check_memory(checked["domain"].front(), scene, machine ? default_memory_budget_bytes() : options.memory_budget_bytes,
                machine);

@@ -58,7 +58,7 @@ std::string scene_reference_markdown() {
     if (s.name == "water")
       md << "A shape is a box (`min`, `max`), a sphere (`center`, `radius`) or a capsule (`a`, `b`,\n"
             "`radius`: all points within `radius` of the segment a-b). Keys of another kind are errors.\n"
-            "[[source]] and [[obstacle]] use the same shape keys.\n\n";
+            "[[air]], [[source]] and [[obstacle]] use the same shape keys.\n\n";
   }
 
   md << "## Grid\n\n"
@@ -66,7 +66,7 @@ std::string scene_reference_markdown() {
         "  When (max.y - min.y) / dx or (max.z - min.z) / dx is more than 1e-3 from an integer, the\n"
         "  loader rejects the scene and names the nearest valid max.\n"
         "- With `slab = true`: nz = 1 and the z range becomes [c - dx/2, c + dx/2], c = (min.z + max.z) / 2.\n"
-        "  Shapes must overlap that slab; the z walls must be closed.\n"
+        "  Shapes must overlap that slab; the z walls must be solid (\"closed\" or \"no-slip\").\n"
         "- At most 2^31 - 1 cells.\n\n";
 
   md << "## Memory\n\n"
@@ -85,7 +85,26 @@ std::string scene_reference_markdown() {
         "    particles = 2 * pls_particles_per_cell * band * "
      << kBytesPerParticle
      << " B   (0 when particle_level_set = false)\n"
-        "    total     = grid + multigrid + particles\n\n";
+        "\n"
+        "What the two-phase model, the viscosity solve and surface tension add, with\n"
+        "F = (nx+1)*ny*nz + nx*(ny+1)*nz + nx*ny*(nz+1) faces,\n"
+        "E = nx*(ny+1)*(nz+1) + (nx+1)*ny*(nz+1) + (nx+1)*(ny+1)*nz edges and\n"
+        "P = the padded cells (nx_l+2)*(ny_l+2)*(nz_l+2) summed over the multigrid levels (each level\n"
+        "halves every axis longer than one cell, rounding up, while some axis exceeds "
+     << kMultigridCoarsestMaxDim
+     << " cells):\n\n"
+        "    two_phase    = "
+     << kCoefficientsPerPaddedCell
+     << " floats * 4 B * P          (model = \"two-phase\": per-face projection coefficients)\n"
+        "    face_density = 4 B * F                     (two-phase or viscosity solve on)\n"
+        "    viscosity    = 4 B * ("
+     << kViscosityFaceArrays
+     << " * F + N + E)       (viscosity solve on: CG scratch, cell and edge viscosities)\n"
+        "    curvature    = 4 B * N                     (surface_tension > 0: curvature per cell)\n"
+        "    total        = grid + multigrid + particles + two_phase + face_density + viscosity\n"
+        "                   + curvature\n\n"
+        "The viscosity solve is on when viscosity > 0, or with the two-phase model when\n"
+        "air_viscosity > 0.\n\n";
 
   md << "## Identity\n\n"
         "`Scene::hash` is the FNV-1a 64-bit hash of the file text, in hex: the cache identity.\n"

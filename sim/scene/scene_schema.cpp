@@ -160,30 +160,54 @@ std::vector<SectionSpec> build_schema() {
                         "(see Memory below)."),
                 key_bool("slab", false,
                          "2D case: nz = 1 and the z extent becomes one cell (dx) centred on "
-                         "(min.z + max.z) / 2; z walls must be closed."),
+                         "(min.z + max.z) / 2; z walls must be solid (closed or no-slip, the same there: a slab "
+                         "has no shear along z)."),
                 key_table("walls", "domain.walls",
                           "Which box faces are solid; an inline table or a [domain.walls] table.")},
                &apply_domain_section});
 
   SectionSpec walls{"domain.walls", false, false, true,
-                    "Boundary type of each face of the box: \"closed\" is a free-slip solid wall, "
-                    "\"open\" is open to air (pressure 0 outside; water may leave).",
+                    "Boundary type of each face of the box: \"closed\" is a free-slip solid wall (no flow "
+                    "through it, no shear stress), \"no-slip\" a solid wall that also holds the tangential "
+                    "velocity at 0 (it differs from \"closed\" only when [physics] viscosity or "
+                    "air_viscosity is > 0), \"open\" is open to air (pressure 0 outside; water may leave).",
                     {},
                     nullptr};
   const char* wall_names[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
   for (int w = 0; w < 6; ++w) {
     const bool open_top = w == 3;
-    walls.keys.push_back(key_choice(wall_names[w], Presence::Defaulted, {"closed", "open"},
+    walls.keys.push_back(key_choice(wall_names[w], Presence::Defaulted, {"closed", "open", "no-slip"},
                                     open_top ? "open" : "closed",
                                     std::string("Face at ") + (w % 2 ? "max." : "min.") + "xyz"[w / 2] + "."));
   }
   s.push_back(walls);
 
-  s.push_back({"physics", false, false, false, "Body force and material.",
+  s.push_back({"physics", false, false, false,
+               "Body force, materials and the fluid model. Physical water and air (about 20 C): density 1000 "
+               "and 1.2 kg/m^3, viscosity 1.0e-3 and 1.8e-5 Pa s, surface tension 0.0728 N/m.",
                {key_vec3("gravity", "m/s^2", Presence::Defaulted, scene_defaults.gravity, between(-1000, 1000),
                          "Gravitational acceleration."),
+                key_choice("model", Presence::Defaulted, {"free-surface", "two-phase"},
+                           solver.model == FluidModel::TwoPhase ? "two-phase" : "free-surface",
+                           "What the grid solves: \"free-surface\" solves the water only (air is a void at "
+                           "pressure 0, velocity extrapolated into it); \"two-phase\" solves water and air "
+                           "together with the density jump across the level set (air pockets, bubbles)."),
                 key_float("density", "kg/m^3", Presence::Defaulted, from_float(solver.density),
-                          between(1, 1e5), "Water density.")},
+                          between(1, 1e5), "Water density."),
+                key_float("air_density", "kg/m^3", Presence::Defaulted, from_float(solver.air_density),
+                          above_upto(0, 1e5),
+                          "Air density; used only by the two-phase model, where it must be < density."),
+                key_float("viscosity", "Pa s", Presence::Defaulted, from_float(solver.viscosity), between(0, 1e4),
+                          "Dynamic viscosity of the water. With viscosity = 0 and air_viscosity = 0 the "
+                          "implicit viscosity solve is off (inviscid)."),
+                key_float("air_viscosity", "Pa s", Presence::Defaulted, from_float(solver.air_viscosity),
+                          between(0, 1e4),
+                          "Dynamic viscosity of the air; used only by the two-phase model. 0 together with "
+                          "viscosity = 0 turns the implicit viscosity solve off."),
+                key_float("surface_tension", "N/m", Presence::Defaulted, from_float(solver.surface_tension),
+                          between(0, 100),
+                          "Water/air surface tension sigma (pressure jump sigma * curvature across the "
+                          "interface); 0 turns it off. Works in both models.")},
                &apply_physics_section});
 
   s.push_back({"solver", false, false, false, "Grid solver settings.",
@@ -206,7 +230,11 @@ std::vector<SectionSpec> build_schema() {
                 key_int("reinit_every", Presence::Defaulted, solver.reinit_every, between(1, 1000),
                         "Reinitialise the level set every N steps."),
                 key_int("extrapolation_layers", Presence::Defaulted, solver.extrapolation_layers,
-                        between(1, 64), "Cells of velocity extended into the air.")},
+                        between(1, 64), "Cells of velocity extended into the air."),
+                key_bool("volume_correction", solver.volume_correction,
+                         "After every step shift the level set by (V - V0) / interface area so the water "
+                         "volume stays at its start value V0 (a global correction; it hides, not removes, "
+                         "the solver's own volume error). Only for a closed domain without [[source]]s.")},
                &apply_solver_section});
 
   s.push_back({"output", false, false, false, "What a run produces.",
@@ -220,6 +248,14 @@ std::vector<SectionSpec> build_schema() {
   s.push_back({"water", true, false, false,
                "Initial water: the union of all [[water]] shapes. Each must overlap the domain.",
                shape_keys("water body"), &apply_water_section});
+
+  s.push_back({"air", true, false, false,
+               "Air pockets cut out of the initial water: initial phi = max(phi_water, -phi_air), where "
+               "phi_water is the signed distance of the union of [[water]] and phi_air that of the union of "
+               "[[air]] (negative inside). Each must overlap the domain. With the two-phase model a pocket "
+               "under water rises as a bubble; with the free-surface model it is an empty void at pressure "
+               "0 that the water falls into.",
+               shape_keys("air pocket"), &apply_air_section});
 
   SectionSpec source{"source", true, false, false,
                      "Inflow regions (pouring): inside the shape, water is added and its velocity set "

@@ -70,7 +70,7 @@ std::string join(const std::vector<std::string>& items) {
   return t;
 }
 
-// Reads one [[water]] / [[source]] / [[obstacle]] shape: the keys its kind needs, no
+// Reads one [[water]] / [[air]] / [[source]] / [[obstacle]] shape: the keys its kind needs, no
 // others, positive sizes, and overlapping the (already built) domain.
 Shape read_shape(const CheckedTable& t, const DomainDesc& domain) {
   const std::string& kind = t.text("shape");
@@ -179,11 +179,15 @@ void apply_domain_section(const CheckedTable& t, Scene& scene) {
   const CheckedTable& w = t.table("walls");
   static const char* names[6] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
   DomainDesc& d = scene.domain;
-  for (int n = 0; n < 6; ++n) d.walls[size_t(n)] = w.text(names[n]) == "open" ? WallType::Open : WallType::Closed;
+  for (int n = 0; n < 6; ++n) {
+    const std::string& kind = w.text(names[n]);
+    d.walls[size_t(n)] = kind == "open" ? WallType::Open : (kind == "no-slip" ? WallType::NoSlip : WallType::Closed);
+  }
   if (slab)
     for (int n = 4; n < 6; ++n)
-      if (d.walls[size_t(n)] == WallType::Open)
-        w.fail(names[n], "must be closed in a slab (domain.slab = true)", "\"closed\" when domain.slab = true");
+      if (!wall_is_solid(d.walls[size_t(n)]))
+        w.fail(names[n], "must be a solid wall in a slab (domain.slab = true), not \"open\"",
+               "\"closed\" or \"no-slip\" when domain.slab = true");
 
   d.res = res;
   d.dx = float(dx);
@@ -198,8 +202,30 @@ void apply_domain_section(const CheckedTable& t, Scene& scene) {
 }
 
 void apply_physics_section(const CheckedTable& t, Scene& scene) {
+  SolverSettings& s = scene.solver;
   scene.gravity = to_vec3f(t.vec3("gravity"));
-  scene.solver.density = float(t.number("density"));
+  s.model = t.text("model") == "two-phase" ? FluidModel::TwoPhase : FluidModel::FreeSurface;
+  const double rho = t.number("density"), rho_air = t.number("air_density");
+  // The two-phase model needs air lighter than water (the free-surface model ignores air_density).
+  // Blame the key the file wrote: air_density when present, else density.
+  // Compared as the floats the solver will use.
+  if (s.model == FluidModel::TwoPhase && !(float(rho_air) < float(rho))) {
+    const std::string values = "air_density = " + format_number(rho_air) + " kg/m^3" +
+                               (t.present("air_density") ? "" : " (default)") + " is not less than density = " +
+                               format_number(rho) + " kg/m^3" + (t.present("density") ? "" : " (default)") +
+                               "; the two-phase model needs air lighter than water";
+    if (t.present("air_density") || !t.present("density"))
+      t.fail("air_density", values, "> 0 and < density (" + format_number(rho) + " kg/m^3) when model = \"two-phase\"");
+    const double rho_max = find_key(t.spec(), "density")->range.hi;
+    t.fail("density", values,
+           "> air_density (" + format_number(rho_air) + " kg/m^3) and <= " + format_number(rho_max) +
+               " kg/m^3 when model = \"two-phase\"");
+  }
+  s.density = float(rho);
+  s.air_density = float(rho_air);
+  s.viscosity = float(t.number("viscosity"));
+  s.air_viscosity = float(t.number("air_viscosity"));
+  s.surface_tension = float(t.number("surface_tension"));
 }
 
 void apply_solver_section(const CheckedTable& t, Scene& scene) {
@@ -213,6 +239,7 @@ void apply_solver_section(const CheckedTable& t, Scene& scene) {
   s.pls_particles_per_cell = int(t.integer("pls_particles_per_cell"));
   s.reinit_every = int(t.integer("reinit_every"));
   s.extrapolation_layers = int(t.integer("extrapolation_layers"));
+  s.volume_correction = t.boolean("volume_correction");
 }
 
 void apply_output_section(const CheckedTable& t, Scene& scene) {
@@ -222,6 +249,8 @@ void apply_output_section(const CheckedTable& t, Scene& scene) {
 }
 
 void apply_water_section(const CheckedTable& t, Scene& scene) { scene.water.push_back(read_shape(t, scene.domain)); }
+
+void apply_air_section(const CheckedTable& t, Scene& scene) { scene.air.push_back(read_shape(t, scene.domain)); }
 
 void apply_source_section(const CheckedTable& t, Scene& scene) {
   Source src;

@@ -10,9 +10,10 @@ namespace bubbles {
 
 /// [scene]: name (kept as the file stem when absent) and seed.
 void apply_scene_section(const CheckedTable& t, Scene& scene);
-/// [domain]: box, resolution from cubic cells (whole-cell check), slab, walls.
+/// [domain]: box, resolution from cubic cells (whole-cell check), slab (z walls solid), walls.
 void apply_domain_section(const CheckedTable& t, Scene& scene);
-/// [physics]: gravity (m/s^2) and density (kg/m^3).
+/// [physics]: gravity (m/s^2), fluid model, densities (kg/m^3), viscosities (Pa s), surface
+/// tension (N/m); with the two-phase model air_density < density.
 void apply_physics_section(const CheckedTable& t, Scene& scene);
 /// [solver]: SolverSettings.
 void apply_solver_section(const CheckedTable& t, Scene& scene);
@@ -20,6 +21,8 @@ void apply_solver_section(const CheckedTable& t, Scene& scene);
 void apply_output_section(const CheckedTable& t, Scene& scene);
 /// One [[water]] element: appends its shape (checked against the built domain).
 void apply_water_section(const CheckedTable& t, Scene& scene);
+/// One [[air]] element: appends its shape to Scene::air (checked against the built domain).
+void apply_air_section(const CheckedTable& t, Scene& scene);
 /// One [[source]] element: shape, velocity (m/s), start < end (s).
 void apply_source_section(const CheckedTable& t, Scene& scene);
 /// One [[obstacle]] element: appends its shape.

@@ -1,5 +1,7 @@
 #pragma once
-/// Analytic shapes used by scenes (water bodies, sources, obstacles), as signed distance.
+/// Analytic shapes used by scenes (water bodies, air pockets, sources, obstacles), as signed
+/// distance.
+#include <algorithm>
 #include <vector>
 #include "sim/core/vec.h"
 
@@ -43,6 +45,14 @@ inline float union_sdf(const std::vector<Shape>& shapes, const Vec3f& p) {
   float d = 1e30f;
   for (const Shape& s : shapes) d = std::min(d, s.sdf(p));
   return d;
+}
+
+/// Initial level set (m, negative in water) of the union of `water` with the union of
+/// `air` cut out of it: max(phi_water, -phi_air), the CSG difference ([[air]] of the scene
+/// file). Not an exact distance near where the two surfaces cross (reinitialisation fixes
+/// that); with no air shapes it equals union_sdf(water, p).
+inline float initial_water_sdf(const std::vector<Shape>& water, const std::vector<Shape>& air, const Vec3f& p) {
+  return air.empty() ? union_sdf(water, p) : std::max(union_sdf(water, p), -union_sdf(air, p));
 }
 
 }  // namespace bubbles

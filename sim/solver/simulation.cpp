@@ -1,6 +1,7 @@
 #include "sim/solver/simulation.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "sim/core/error.h"
@@ -8,9 +9,12 @@
 #include "sim/grid/advection.h"
 #include "sim/grid/extrapolation.h"
 #include "sim/grid/pressure_projection.h"
+#include "sim/grid/two_phase.h"
+#include "sim/grid/viscosity.h"
 #include "sim/levelset/level_set.h"
 #include "sim/levelset/particle_level_set.h"
 #include "sim/levelset/reinitialize.h"
+#include "sim/scene/memory_estimate.h"
 
 namespace bubbles {
 namespace {
@@ -38,18 +42,27 @@ Simulation::Simulation(const Scene& scene)
   phi_.resize(grid_.res);
   const float band = kBandCells * grid_.dx;
   parallel_for_3d(grid_.res, [&](int i, int j, int k) {
-    phi_(i, j, k) = clampv(union_sdf(scene_.water, grid_.cell_center(i, j, k)), -band, band);
+    phi_(i, j, k) = clampv(initial_water_sdf(scene_.water, scene_.air, grid_.cell_center(i, j, k)), -band, band);
   });
   extrapolate_into_solids(solids_, phi_, kBandCells);
+  initial_volume_ = water_volume();
   vel_.resize(grid_);
   vel_tmp_.resize(grid_);
   vel_scratch_.resize(grid_);
+  if (two_phase()) {
+    side_vel_.resize(grid_);
+    side_out_.resize(grid_);
+  }
   external_.resize(grid_);
   for (int a = 0; a < 3; ++a) face_valid_[a].resize(grid_.face_res(a), 0);
   projection_ = std::make_unique<PressureProjection>();
+  if (viscosity_solve_on(scene_.solver)) viscosity_ = std::make_unique<ViscositySolver>();
   if (scene_.solver.particle_level_set) {
     PlsParams params;
-    params.air_particles_correct = false;  // free surface: air velocity is extrapolated
+    // Free surface: air velocity is only extrapolated, so air particles do not correct
+    // (Enright et al. 2002 §6). Two-phase: both phases carry real velocity and both
+    // particle signs correct the level set (air pockets in water stay resolved).
+    params.air_particles_correct = two_phase();
     pls_ = std::make_unique<ParticleLevelSet>(grid_, scene_.solver.pls_particles_per_cell, scene_.seed, params);
     pls_->seed(phi_);
   }
@@ -61,7 +74,7 @@ const Array3f& Simulation::pressure() const { return projection_->pressure(); }
 
 double Simulation::max_speed() const {
   // Cell-centre speed over cells in or next to water (phi < dx).
-  const float near = grid_.dx;
+  const float near = two_phase() ? std::numeric_limits<float>::infinity() : grid_.dx;
   return parallel_max(int64_t(phi_.count()), [&](int64_t n) {
     const int i = int(n % grid_.res.x), j = int((n / grid_.res.x) % grid_.res.y), k = int(n / (int64_t(grid_.res.x) * grid_.res.y));
     if (phi_[size_t(n)] >= near) return 0.0f;
@@ -77,6 +90,14 @@ double Simulation::stable_dt_for(double speed) const {
   const double umax = speed + std::sqrt(5.0 * grid_.dx * double(length(scene_.gravity)));
   double dt = scene_.solver.max_dt;
   if (umax > 0) dt = std::min(dt, double(scene_.solver.cfl) * grid_.dx / umax);
+  const SolverSettings& sv = scene_.solver;
+  if (sv.surface_tension > 0) {
+    // Capillary waves (Brackbill, Kothe & Zemach 1992, eq. 61): dt < sqrt(rho_mean dx^3 /
+    // (2 pi sigma)), rho_mean = (rho_l + rho_g) / 2; the free surface has rho_g = 0.
+    const double rho_sum = double(sv.density) + (two_phase() ? double(sv.air_density) : 0.0);
+    const double dx3 = double(grid_.dx) * grid_.dx * grid_.dx;
+    dt = std::min(dt, std::sqrt(rho_sum * dx3 / (4.0 * M_PI * double(sv.surface_tension))));
+  }
   return dt;
 }
 
@@ -96,6 +117,44 @@ void Simulation::apply_sources() {
   }
 }
 
+void Simulation::advect_two_phase_velocity(float dt) {
+  // At a density ratio of 1000 the air next to the interface moves much faster than the
+  // water; interpolating across the interface would hand air momentum to water faces
+  // (and back), which grows into a blow-up where a bubble meets the surface. Each phase is
+  // therefore advected from its own field: the phase's face velocities, extended a few
+  // rings across the interface (as the free-surface solver extends water into air), then
+  // the result is kept on that phase's faces only. The velocity that carries the fields
+  // is the full, divergence-free one (continuous normal velocity). This is the two-field
+  // idea of Boyd & Bridson 2012 (MultiFLIP) on a single grid.
+  constexpr int kSideLayers = 3;  // MacCormack's stencil reaches 2 cells beyond the face
+  for (int liquid = 1; liquid >= 0; --liquid) {
+    side_vel_ = vel_;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3i o = axis_offset(a);
+      side_mask_[a].resize(grid_.face_res(a), 0);
+      parallel_for_3d(grid_.face_res(a), [&](int i, int j, int k) {
+        const int n = a == 0 ? i : (a == 1 ? j : k);
+        const int lo = n == 0 ? 0 : -1, hi = n == grid_.res[a] ? -1 : 0;
+        const float p = phi_(i + lo * o.x, j + lo * o.y, k + lo * o.z) + phi_(i + hi * o.x, j + hi * o.y, k + hi * o.z);
+        side_mask_[a](i, j, k) = (p < 0.0f) == (liquid == 1) ? 1 : 0;
+      });
+    }
+    extrapolate_velocity(side_vel_, side_mask_, kSideLayers);
+    enforce_solid_velocity(grid_, solids_, side_vel_);
+    advect_velocity(grid_, vel_, dt, scene_.solver.advection, side_vel_, side_out_, vel_scratch_, nullptr);
+    // extrapolate_velocity marked the extended faces valid; recompute this side's faces.
+    for (int a = 0; a < 3; ++a) {
+      const Vec3i o = axis_offset(a);
+      parallel_for_3d(grid_.face_res(a), [&](int i, int j, int k) {
+        const int n = a == 0 ? i : (a == 1 ? j : k);
+        const int lo = n == 0 ? 0 : -1, hi = n == grid_.res[a] ? -1 : 0;
+        const float p = phi_(i + lo * o.x, j + lo * o.y, k + lo * o.z) + phi_(i + hi * o.x, j + hi * o.y, k + hi * o.z);
+        if ((p < 0.0f) == (liquid == 1)) vel_tmp_[a](i, j, k) = side_out_[a](i, j, k);
+      });
+    }
+  }
+}
+
 StepStats Simulation::step(double dt_in) {
   const float dt = float(dt_in);
   StepStats st;
@@ -107,7 +166,11 @@ StepStats Simulation::step(double dt_in) {
     // advects itself. This comes before the forces: advecting with u + g dt moves the
     // velocity field downwards relative to the surface (which moves with the projected
     // field) and pumps energy into surface waves (docs/design.md, "Step order").
-    advect_velocity(grid_, vel_, dt, scene_.solver.advection, vel_, vel_tmp_, vel_scratch_, &phi_);
+    // Free surface: MacCormack reverts to semi-Lagrangian next to the surface, where its
+    // stencil would read extrapolated air velocities. Two-phase air velocity is solved,
+    // so MacCormack (with its clamp) runs everywhere.
+    if (two_phase()) advect_two_phase_velocity(dt);
+    else advect_velocity(grid_, vel_, dt, scene_.solver.advection, vel_, vel_tmp_, vel_scratch_, &phi_);
     std::swap(vel_, vel_tmp_);
     enforce_solid_velocity(grid_, solids_, vel_);
   }
@@ -125,11 +188,30 @@ StepStats Simulation::step(double dt_in) {
       });
     }
   }
+  if (viscosity_) {
+    ScopedPhase p(phases_, "viscosity");
+    // Eq. (1), viscous term, implicit and in stress form (viscosity.h, eq. V1): before the
+    // projection, so the projected field is divergence-free.
+    const SolverSettings& sv = scene_.solver;
+    const bool tp = two_phase();
+    PhaseProperties m{sv.density, tp ? sv.air_density : sv.density, sv.viscosity, tp ? sv.air_viscosity : 0.0f};
+    compute_face_densities(grid_, phi_, m, face_density_);
+    cell_viscosity(grid_, phi_, m.liquid_viscosity, m.gas_viscosity, cell_mu_);
+    const ViscosityResult r = viscosity_->solve(grid_, solids_, cell_mu_, face_density_, dt, vel_);
+    if (!r.converged)
+      throw NumericalError("viscosity solve did not converge (residual " + std::to_string(r.residual) + " after " +
+                           std::to_string(r.iterations) + " iterations)");
+    st.viscosity_iterations = r.iterations;
+  }
   {
     ScopedPhase p(phases_, "project");
-    // Eqs. (1)-(2): pressure projection with the free surface at phi = 0.
+    // Eqs. (1)-(2): pressure projection; the free surface at phi = 0, or (two-phase) the
+    // density jump across it, with the surface-tension jump sigma kappa when enabled.
     ProjectionSettings ps;
     ps.density = scene_.solver.density;
+    ps.two_phase = two_phase();
+    ps.air_density = scene_.solver.air_density;
+    ps.surface_tension = scene_.solver.surface_tension;
     ps.tolerance = scene_.solver.pressure_tolerance;
     ps.max_iterations = scene_.solver.pressure_max_iterations;
     const ProjectionResult r = projection_->project(grid_, solids_, phi_, dt, vel_, ps);
@@ -138,8 +220,11 @@ StepStats Simulation::step(double dt_in) {
   }
   {
     ScopedPhase p(phases_, "extrapolate");
-    face_valid_ = projection_->face_valid();
-    extrapolate_velocity(vel_, face_valid_, scene_.solver.extrapolation_layers);
+    // Two-phase velocity is solved everywhere: nothing to extrapolate.
+    if (!two_phase()) {
+      face_valid_ = projection_->face_valid();
+      extrapolate_velocity(vel_, face_valid_, scene_.solver.extrapolation_layers);
+    }
     enforce_solid_velocity(grid_, solids_, vel_);
     // Checked before the level set and its particles move with it.
     check_finite("velocity");
@@ -168,6 +253,7 @@ StepStats Simulation::step(double dt_in) {
       if ((steps_ + 1) % kReseedEvery == 0) pls_->reseed(phi_);
     }
   }
+  if (scene_.solver.volume_correction) correct_volume();
   check_finite("level set");
   time_ += dt_in;
   ++steps_;
@@ -218,6 +304,7 @@ FrameStats Simulation::advance_frame() {
     fs.pressure_iterations_max = std::max(fs.pressure_iterations_max, st.pressure_iterations);
     fs.pressure_iterations_total += st.pressure_iterations;
     fs.pressure_residual_max = std::max(fs.pressure_residual_max, st.pressure_residual);
+    fs.viscosity_iterations_max = std::max(fs.viscosity_iterations_max, st.viscosity_iterations);
     speed = max_speed();
     if (speed > kExplodedSpeed) {
       std::ostringstream s;
@@ -235,6 +322,25 @@ FrameStats Simulation::advance_frame() {
   fs.seconds = phases_;
   fs.seconds["total"] = total.seconds();
   return fs;
+}
+
+void Simulation::correct_volume() {
+  // Global correction used by level-set two-phase codes (e.g. Sussman & Fatemi 1999 in
+  // spirit): dV/dc of phi + c is -(interface area), measured with the same smeared delta
+  // as the volume, so c = (V - V0) / A; two Newton steps reach ~1e-6 relative.
+  const float eps = kHeavisideHalfWidthCells * grid_.dx;
+  const double cell = double(grid_.cell_volume());
+  for (int it = 0; it < 2; ++it) {
+    const double v = water_volume();
+    const double area = parallel_sum(int64_t(phi_.count()), [&](int64_t n) {
+      if (solids_.solid.count() != 0 && solids_.solid[size_t(n)]) return 0.0;
+      const double p = phi_[size_t(n)];
+      return std::fabs(p) < eps ? (1.0 + std::cos(M_PI * p / eps)) / (2.0 * eps) * cell : 0.0;
+    });
+    if (area <= 0) return;
+    const float shift = float((v - initial_volume_) / area);
+    parallel_for(int64_t(phi_.count()), [&](int64_t n) { phi_[size_t(n)] += shift; });
+  }
 }
 
 double Simulation::water_volume() const {

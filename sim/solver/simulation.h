@@ -12,12 +12,14 @@ namespace bubbles {
 
 class PressureProjection;
 class ParticleLevelSet;
+class ViscositySolver;
 
 /// What one grid step did.
 struct StepStats {
   double dt = 0;                   ///< s
   int pressure_iterations = 0;
   double pressure_residual = 0;    ///< relative residual reached
+  int viscosity_iterations = 0;    ///< CG iterations of the implicit viscosity (0: off)
 };
 
 /// What one frame did (one line of stats.jsonl).
@@ -31,12 +33,14 @@ struct FrameStats {
   int pressure_iterations_max = 0; ///< largest iteration count of the frame's solves
   int pressure_iterations_total = 0;
   double pressure_residual_max = 0;
+  int viscosity_iterations_max = 0;  ///< 0 when the viscosity solve is off
   int escaped_particles = 0;       ///< PLS particles outside their side at frame end
   std::string backend = "cpu";
   PhaseTimes seconds;              ///< wall seconds per phase
 };
 
-/// Free-surface water on a MAC grid with a particle level set.
+/// Water on a MAC grid with a particle level set: free surface (air a pressure-free void)
+/// or two-phase (air solved too, variable density), per the scene's physics.model.
 class Simulation {
  public:
   explicit Simulation(const Scene& scene);
@@ -44,7 +48,8 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  /// CFL-limited step size (s) for the current velocity, capped by scene max_dt.
+  /// Step size (s) for the current velocity: CFL, plus the capillary limit when surface
+  /// tension is on, capped by scene max_dt.
   double stable_dt() const;
   /// Advances one grid step of size dt (s): velocity advection -> sources and forces ->
   /// projection -> extrapolation -> level set advection + PLS correction ->
@@ -77,15 +82,22 @@ class Simulation {
   int64_t steps_taken() const { return steps_; }
   /// Water volume (m^3) from the level set.
   double water_volume() const;
-  /// Max |u| (m/s) over faces that touch water.
+  /// Max |u| (m/s) at cell centres in or next to water (free surface) or anywhere
+  /// (two-phase, where the air moves too).
   double max_speed() const;
+  bool two_phase() const { return scene_.solver.model == FluidModel::TwoPhase; }
 
  private:
+  /// Two-phase velocity advection into vel_tmp_: each phase's faces are advected from a
+  /// field holding that phase's velocity extended across the interface (docs/design.md).
+  void advect_two_phase_velocity(float dt);
   /// Fills each active source region with water moving at the source velocity.
   void apply_sources();
   /// stable_dt() for a known max speed (m/s).
   double stable_dt_for(double speed) const;
   void check_finite(const char* field) const;
+  /// solver.volume_correction: shifts phi so the water volume returns to its start value.
+  void correct_volume();
 
   Scene scene_;
   GridDesc grid_;
@@ -95,7 +107,13 @@ class Simulation {
   std::array<Array3u8, 3> face_valid_;
   std::unique_ptr<PressureProjection> projection_;
   std::unique_ptr<ParticleLevelSet> pls_;
+  std::unique_ptr<ViscositySolver> viscosity_;   // nullptr when the viscosity solve is off
+  MacVelocity face_density_;                     // kg/m^3, for the viscosity solve
+  MacVelocity side_vel_, side_out_;              // two-phase advection: one phase's field
+  std::array<Array3u8, 3> side_mask_;
+  Array3f cell_mu_;                              // Pa s, for the viscosity solve
   PhaseTimes phases_;
+  double initial_volume_ = 0;   // m^3, the target of volume_correction
   double time_ = 0;
   int frame_ = 0;
   int64_t steps_ = 0;

@@ -12,22 +12,6 @@
 namespace bubbles {
 namespace {
 
-/// A 2D slab scene (res.z = 1) over [0,lx]x[0,ly] with `nx` cells along x, closed walls
-/// and an open top.
-Scene slab_scene(float lx, float ly, int nx) {
-  Scene s;
-  s.name = "validation";
-  s.source_file = "<validation>";
-  s.domain.dx = lx / float(nx);
-  s.domain.res = Vec3i(nx, int(std::lround(ly / s.domain.dx)), 1);
-  s.domain.min = Vec3f(0.0f);
-  s.domain.max = Vec3f(lx, float(s.domain.res.y) * s.domain.dx, s.domain.dx);
-  s.domain.walls = {WallType::Closed, WallType::Closed, WallType::Closed,
-                    WallType::Open,   WallType::Closed, WallType::Closed};
-  s.gravity = Vec3f(0.0f, -9.81f, 0.0f);
-  return s;
-}
-
 /// Surge front (m from x = 0): the zero crossing of phi along the bottom cell row,
 /// linearly interpolated between the last water cell and its neighbour.
 double bottom_front(const Simulation& sim) {
@@ -54,7 +38,7 @@ nlohmann::json run_dambreak(const ValidateOptions& o) {
   constexpr int kSamples = 15;
   const int res = o.get_int("res", 96, 12, 2048);
   const std::string shift_opt = o.get_string("time-shift", "auto");
-  Scene s = slab_scene(float(6.0 * kA), float(3.0 * kA), res);
+  Scene s = validation_slab_scene(float(6.0 * kA), float(3.0 * kA), res);
   s.solver.advection = scheme_option(o);
   s.solver.cfl = 0.5f;
   s.water = {Shape::box(Vec3f(-1.0f, -1.0f, -1.0f), Vec3f(float(kA), float(2.0 * kA), 1.0f))};
@@ -117,7 +101,7 @@ nlohmann::json run_hydrostatic(const ValidateOptions& o) {
   Stopwatch watch;
   const int res = o.get_int("res", 32, 4, 1024);
   // A 1 m x 1 m tank half full, open top, at rest; run for 1 s (validation-data.md §9).
-  Scene s = slab_scene(1.0f, 1.0f, res);
+  Scene s = validation_slab_scene(1.0f, 1.0f, res);
   s.solver.advection = scheme_option(o);
   s.solver.pressure_tolerance = 1e-6f;
   constexpr float kDepth = 0.5f;

@@ -77,3 +77,21 @@ AdvectionScheme scheme_option(const ValidateOptions& o) {
 const char* scheme_name(AdvectionScheme s) { return s == AdvectionScheme::SemiLagrangian ? "sl" : "maccormack"; }
 
 }  // namespace bubbles
+
+namespace bubbles {
+
+Scene validation_slab_scene(float lx, float ly, int nx) {
+  Scene s;
+  s.name = "validation";
+  s.source_file = "<validation>";
+  s.domain.dx = lx / float(nx);
+  s.domain.res = Vec3i(nx, int(std::lround(ly / s.domain.dx)), 1);
+  s.domain.min = Vec3f(0.0f);
+  s.domain.max = Vec3f(lx, float(s.domain.res.y) * s.domain.dx, s.domain.dx);
+  s.domain.walls = {WallType::Closed, WallType::Closed, WallType::Closed,
+                    WallType::Open,   WallType::Closed, WallType::Closed};
+  s.gravity = Vec3f(0.0f, -9.81f, 0.0f);
+  return s;
+}
+
+}  // namespace bubbles

@@ -23,6 +23,7 @@ FrameStats sample_stats(int frame) {
   s.pressure_iterations_max = 14;
   s.pressure_iterations_total = 40;
   s.pressure_residual_max = 8.5e-6;
+  s.viscosity_iterations_max = 3;
   s.escaped_particles = 12;
   s.backend = "cpu";
   s.seconds = {{"advect", 0.5}, {"project", 1.25}};
@@ -41,11 +42,12 @@ TEST(StatsLog, RecordHasEveryDocumentedFieldWithItsValue) {
   EXPECT_EQ(j.at("pressure_iterations_max"), 14);
   EXPECT_EQ(j.at("pressure_iterations_total"), 40);
   EXPECT_EQ(j.at("pressure_residual_max"), 8.5e-6);
+  EXPECT_EQ(j.at("viscosity_iterations_max"), 3);
   EXPECT_EQ(j.at("escaped_particles"), 12);
   EXPECT_EQ(j.at("backend"), "cpu");
   EXPECT_EQ(j.at("seconds").at("advect"), 0.5);
   EXPECT_EQ(j.at("seconds").at("project"), 1.25);
-  EXPECT_EQ(j.size(), 13u);
+  EXPECT_EQ(j.size(), 14u);
 }
 
 TEST(StatsLog, EachAppendAddsOneLineThatParsesBack) {

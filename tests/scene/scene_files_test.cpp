@@ -34,7 +34,7 @@ TEST(SceneFiles, EverySceneInScenesDirLoads) {
       ADD_FAILURE() << e.what();
     }
   }
-  EXPECT_GE(count, 3);  // default, dam_break, pour at least
+  EXPECT_GE(count, 4);  // default, dam_break, pour, air_pocket at least
 }
 
 TEST(SceneFiles, BuiltinDefaultIsTheEmbeddedDefaultToml) {
@@ -87,6 +87,50 @@ TEST(SceneFiles, PourHasATimedDownwardSourceAndAnObstacle) {
   EXPECT_EQ(s.domain.walls[size_t(wall_index(1, 1))], WallType::Open);
   // The spout sits above the obstacle's top, inside the domain.
   EXPECT_GT(s.sources[0].region.a.y, s.obstacles[0].a.y + s.obstacles[0].radius);
+}
+
+TEST(SceneFiles, AirPocketIsATwoPhaseSealedTankWithASubmergedBubble) {
+  const Scene s = load_scene_file(kScenes + "/air_pocket.toml");
+  EXPECT_EQ(s.name, "air_pocket");
+  EXPECT_EQ(s.solver.model, FluidModel::TwoPhase);
+  for (int n = 0; n < 6; ++n) EXPECT_EQ(s.domain.walls[size_t(n)], WallType::Closed) << n;
+  EXPECT_EQ(s.domain.res, Vec3i(32, 48, 32));
+  EXPECT_FLOAT_EQ(s.domain.dx, 0.01f);
+  // Physical water and air (20 C): the values the comments promise.
+  EXPECT_FLOAT_EQ(s.solver.density, 1000.0f);
+  EXPECT_FLOAT_EQ(s.solver.air_density, 1.2f);
+  EXPECT_FLOAT_EQ(s.solver.viscosity, 0.0f);  // large scale: off (scene comment)
+  EXPECT_FLOAT_EQ(s.solver.air_viscosity, 0.0f);
+  EXPECT_FLOAT_EQ(s.solver.surface_tension, 0.0f);
+  EXPECT_TRUE(s.solver.volume_correction);
+  EXPECT_TRUE(s.solver.particle_level_set);
+  EXPECT_EQ(s.solver.advection, AdvectionScheme::MacCormack);
+  EXPECT_FLOAT_EQ(s.solver.cfl, 0.5f);
+  EXPECT_EQ(s.output.frames, 24);
+  EXPECT_FLOAT_EQ(s.output.fps, 24.0f);
+  // One water box spanning the tank below y = 0.36 m, with air above it.
+  ASSERT_EQ(s.water.size(), 1u);
+  const Shape& w = s.water[0];
+  EXPECT_EQ(w.kind, Shape::Kind::Box);
+  EXPECT_FLOAT_EQ(w.b.y, 0.36f);
+  EXPECT_LT(w.b.y, s.domain.max.y);
+  for (int a : {0, 2}) {
+    EXPECT_FLOAT_EQ(w.a[a], s.domain.min[a]) << a;
+    EXPECT_FLOAT_EQ(w.b[a], s.domain.max[a]) << a;
+  }
+  // One air sphere wholly inside the water, clear of the floor, walls and surface by
+  // at least a few cells so the level set resolves the water around it.
+  ASSERT_EQ(s.air.size(), 1u);
+  const Shape& b = s.air[0];
+  EXPECT_EQ(b.kind, Shape::Kind::Sphere);
+  EXPECT_FLOAT_EQ(b.radius, 0.06f);
+  const float margin = 3.0f * s.domain.dx;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(b.a[a] - b.radius, w.a[a] + margin) << a;
+    EXPECT_LE(b.a[a] + b.radius, w.b[a] - margin) << a;
+  }
+  // 18 cm of water above the bubble's top.
+  EXPECT_NEAR(w.b.y - (b.a.y + b.radius), 0.18f, 1e-6f);
 }
 
 }  // namespace

@@ -40,6 +40,12 @@ TEST(SceneValues, AbsentKeysTakeTheStructDefaults) {
   EXPECT_EQ(s.solver.max_dt, ds.max_dt);
   EXPECT_EQ(s.solver.advection, ds.advection);
   EXPECT_EQ(s.solver.density, ds.density);
+  EXPECT_EQ(s.solver.model, FluidModel::FreeSurface);
+  EXPECT_EQ(s.solver.model, ds.model);
+  EXPECT_EQ(s.solver.air_density, ds.air_density);
+  EXPECT_EQ(s.solver.viscosity, ds.viscosity);
+  EXPECT_EQ(s.solver.air_viscosity, ds.air_viscosity);
+  EXPECT_EQ(s.solver.surface_tension, ds.surface_tension);
   EXPECT_EQ(s.solver.pressure_tolerance, ds.pressure_tolerance);
   EXPECT_EQ(s.solver.pressure_max_iterations, ds.pressure_max_iterations);
   EXPECT_EQ(s.solver.particle_level_set, ds.particle_level_set);
@@ -54,6 +60,92 @@ TEST(SceneValues, AbsentKeysTakeTheStructDefaults) {
     EXPECT_EQ(s.domain.walls[size_t(w)], w == wall_index(1, 1) ? WallType::Open : WallType::Closed) << w;
   EXPECT_TRUE(s.sources.empty());
   EXPECT_TRUE(s.obstacles.empty());
+  EXPECT_TRUE(s.air.empty());
+}
+
+TEST(SceneValues, TwoPhasePhysicsIsReadBack) {
+  const Scene s = load_scene_text(kMinimal +
+                                      "[physics]\nmodel = \"two-phase\"\ndensity = 998.2\nair_density = 1.204\n"
+                                      "viscosity = 1.002e-3\nair_viscosity = 1.81e-5\nsurface_tension = 0.0728\n",
+                                  "x.toml");
+  EXPECT_EQ(s.solver.model, FluidModel::TwoPhase);
+  EXPECT_FLOAT_EQ(s.solver.density, 998.2f);
+  EXPECT_FLOAT_EQ(s.solver.air_density, 1.204f);
+  EXPECT_FLOAT_EQ(s.solver.viscosity, 1.002e-3f);
+  EXPECT_FLOAT_EQ(s.solver.air_viscosity, 1.81e-5f);
+  EXPECT_FLOAT_EQ(s.solver.surface_tension, 0.0728f);
+}
+
+TEST(SceneValues, FreeSurfaceTakesViscosityAndSurfaceTensionAndIgnoresAirDensity) {
+  // air_density is used only by the two-phase model, so it is not checked against density here.
+  const Scene s = load_scene_text(kMinimal + "[physics]\ndensity = 1\nair_density = 5\nviscosity = 0.5\n"
+                                             "surface_tension = 0.03\n",
+                                  "x.toml");
+  EXPECT_EQ(s.solver.model, FluidModel::FreeSurface);
+  EXPECT_FLOAT_EQ(s.solver.density, 1.0f);
+  EXPECT_FLOAT_EQ(s.solver.air_density, 5.0f);
+  EXPECT_FLOAT_EQ(s.solver.viscosity, 0.5f);
+  EXPECT_FLOAT_EQ(s.solver.surface_tension, 0.03f);
+}
+
+TEST(SceneValues, TwoPhaseAcceptsAirJustLighterThanWater) {
+  // The check is strict "<" on the floats: 1.9 < 2 passes, 2 < 2 does not (scene_errors_test).
+  const Scene s = load_scene_text(kMinimal + "[physics]\nmodel = \"two-phase\"\ndensity = 2\nair_density = 1.9\n",
+                                  "x.toml");
+  EXPECT_FLOAT_EQ(s.solver.air_density, 1.9f);
+  EXPECT_THROW(load_scene_text(kMinimal + "[physics]\nmodel = \"two-phase\"\ndensity = 2\nair_density = 2\n", "x.toml"),
+               InputError);
+}
+
+TEST(SceneValues, AirShapesAreReadBackInFileOrder) {
+  const Scene s = load_scene_text(kMinimal +
+                                      "[[air]]\nshape = \"sphere\"\ncenter = [0.25, 0.1, 0.25]\nradius = 0.05\n"
+                                      "[[air]]\nshape = \"box\"\nmin = [0.1, 0.02, 0.1]\nmax = [0.2, 0.05, 0.3]\n"
+                                      "[[air]]\nshape = \"capsule\"\na = [0.3, 0.1, 0.1]\nb = [0.4, 0.15, 0.4]\n"
+                                      "radius = 0.02\n",
+                                  "x.toml");
+  ASSERT_EQ(s.air.size(), 3u);
+  EXPECT_EQ(s.air[0].kind, Shape::Kind::Sphere);
+  expect_vec(s.air[0].a, Vec3f(0.25f, 0.1f, 0.25f));
+  EXPECT_FLOAT_EQ(s.air[0].radius, 0.05f);
+  EXPECT_EQ(s.air[1].kind, Shape::Kind::Box);
+  expect_vec(s.air[1].a, Vec3f(0.1f, 0.02f, 0.1f));
+  expect_vec(s.air[1].b, Vec3f(0.2f, 0.05f, 0.3f));
+  EXPECT_EQ(s.air[2].kind, Shape::Kind::Capsule);
+  expect_vec(s.air[2].a, Vec3f(0.3f, 0.1f, 0.1f));
+  expect_vec(s.air[2].b, Vec3f(0.4f, 0.15f, 0.4f));
+  EXPECT_FLOAT_EQ(s.air[2].radius, 0.02f);
+  // The air pockets are kept apart from the water and from the obstacles.
+  EXPECT_EQ(s.water.size(), 1u);
+  EXPECT_TRUE(s.obstacles.empty());
+}
+
+TEST(SceneAir, InitialLevelSetCutsTheAirOutOfTheWater) {
+  // Water box y < 0.36 over the whole x, z range, air sphere r = 0.06 at (0.16, 0.12, 0.16):
+  // max(phi_water, -phi_air) against distances worked out by hand.
+  const std::vector<Shape> water{Shape::box(Vec3f(0, 0, 0), Vec3f(0.32f, 0.36f, 0.32f))};
+  const std::vector<Shape> air{Shape::sphere(Vec3f(0.16f, 0.12f, 0.16f), 0.06f)};
+  const float tol = 1e-6f;
+  // Bubble centre: 0.06 m inside the air (positive, gas side).
+  EXPECT_NEAR(initial_water_sdf(water, air, Vec3f(0.16f, 0.12f, 0.16f)), 0.06f, tol);
+  // Between the bubble's top (y = 0.18) and the surface (y = 0.36): water, distance to the
+  // nearer of the two, 0.02 m to the bubble at y = 0.20.
+  EXPECT_NEAR(initial_water_sdf(water, air, Vec3f(0.16f, 0.20f, 0.16f)), -0.02f, tol);
+  // Just under the surface, far from the bubble: the water's own distance, 0.01 m.
+  EXPECT_NEAR(initial_water_sdf(water, air, Vec3f(0.16f, 0.35f, 0.16f)), -0.01f, tol);
+  // Above the surface: air, 0.04 m above it.
+  EXPECT_NEAR(initial_water_sdf(water, air, Vec3f(0.16f, 0.40f, 0.16f)), 0.04f, tol);
+  // On the bubble's surface: 0.
+  EXPECT_NEAR(initial_water_sdf(water, air, Vec3f(0.22f, 0.12f, 0.16f)), 0.0f, tol);
+  // No air: the water union itself.
+  EXPECT_EQ(initial_water_sdf(water, {}, Vec3f(0.16f, 0.12f, 0.16f)), union_sdf(water, Vec3f(0.16f, 0.12f, 0.16f)));
+}
+
+TEST(SceneValues, AirSphereCentredOutsideButReachingInIsAccepted) {
+  // A sphere centred outside but reaching 1 cm into the box overlaps it.
+  const Scene s =
+      load_scene_text(kMinimal + "[[air]]\nshape = \"sphere\"\ncenter = [0.5, 0.25, -0.04]\nradius = 0.05\n", "x.toml");
+  ASSERT_EQ(s.air.size(), 1u);
 }
 
 TEST(SceneValues, EveryWrittenValueIsReadBack) {
@@ -244,6 +336,26 @@ TEST(SceneWalls, EachFaceMapsToItsWallIndex) {
       EXPECT_EQ(s.domain.walls[size_t(w)], w == open ? WallType::Open : WallType::Closed) << names[open] << " " << w;
     EXPECT_EQ(wall_index(open / 2, open % 2), open);
   }
+}
+
+TEST(SceneWalls, NoSlipMapsToTheNoSlipWallType) {
+  const Scene s = load_scene_text("[domain]\nmin = [0, 0, 0]\nmax = [1, 0.5, 0.5]\ncells = 20\n"
+                                  "walls = { x_min = \"no-slip\", y_min = \"no-slip\", y_max = \"open\" }\n"
+                                  "[[water]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.5, 0.25, 0.5]\n",
+                                  "w.toml");
+  const WallType want[6] = {WallType::NoSlip, WallType::Closed, WallType::NoSlip,
+                            WallType::Open,   WallType::Closed, WallType::Closed};
+  for (int w = 0; w < 6; ++w) EXPECT_EQ(s.domain.walls[size_t(w)], want[w]) << w;
+  EXPECT_TRUE(wall_is_solid(s.domain.walls[0]));
+}
+
+TEST(SceneWalls, SlabAcceptsNoSlipZWalls) {
+  const Scene s = load_scene_text("[domain]\nmin = [0, 0, 0]\nmax = [1, 0.5, 0.5]\ncells = 20\nslab = true\n"
+                                  "walls = { z_min = \"no-slip\", z_max = \"closed\" }\n"
+                                  "[[water]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.5, 0.25, 0.5]\n",
+                                  "slab.toml");
+  EXPECT_EQ(s.domain.walls[size_t(wall_index(2, 0))], WallType::NoSlip);
+  EXPECT_EQ(s.domain.walls[size_t(wall_index(2, 1))], WallType::Closed);
 }
 
 TEST(SceneHash, IsFnv1a64OfTheText) {

@@ -125,7 +125,8 @@ void Simulation::advect_two_phase_velocity(float dt) {
   // rings across the interface (as the free-surface solver extends water into air), then
   // the result is kept on that phase's faces only. The velocity that carries the fields
   // is the full, divergence-free one (continuous normal velocity). This is the two-field
-  // idea of Boyd & Bridson 2012 (MultiFLIP) on a single grid.
+  // idea of Boyd & Bridson 2012 (MultiFLIP) on a single grid. Measured in
+  // docs/design.md ("Velocity advection per phase").
   constexpr int kSideLayers = 3;  // MacCormack's stencil reaches 2 cells beyond the face
   for (int liquid = 1; liquid >= 0; --liquid) {
     side_vel_ = vel_;
@@ -141,7 +142,16 @@ void Simulation::advect_two_phase_velocity(float dt) {
     }
     extrapolate_velocity(side_vel_, side_mask_, kSideLayers);
     enforce_solid_velocity(grid_, solids_, side_vel_);
-    advect_velocity(grid_, vel_, dt, scene_.solver.advection, side_vel_, side_out_, vel_scratch_, nullptr);
+    // MacCormack reverts to semi-Lagrangian within a cell of the interface, seen from this
+    // phase (the extended values there are not this phase's solution, and the
+    // error-compensation step would amplify their mismatch): phi for water, -phi for air.
+    const Array3f* own = &phi_;
+    if (!liquid) {
+      phi_scratch_.resize(grid_.res);
+      parallel_for(int64_t(phi_.count()), [&](int64_t n) { phi_scratch_[size_t(n)] = -phi_[size_t(n)]; });
+      own = &phi_scratch_;
+    }
+    advect_velocity(grid_, vel_, dt, scene_.solver.advection, side_vel_, side_out_, vel_scratch_, own);
     // extrapolate_velocity marked the extended faces valid; recompute this side's faces.
     for (int a = 0; a < 3; ++a) {
       const Vec3i o = axis_offset(a);
@@ -166,9 +176,9 @@ StepStats Simulation::step(double dt_in) {
     // advects itself. This comes before the forces: advecting with u + g dt moves the
     // velocity field downwards relative to the surface (which moves with the projected
     // field) and pumps energy into surface waves (docs/design.md, "Step order").
-    // Free surface: MacCormack reverts to semi-Lagrangian next to the surface, where its
-    // stencil would read extrapolated air velocities. Two-phase air velocity is solved,
-    // so MacCormack (with its clamp) runs everywhere.
+    // MacCormack reverts to semi-Lagrangian next to the surface, where its stencil would
+    // read extrapolated velocities: the free surface's air, or (two-phase) the other
+    // phase's extension.
     if (two_phase()) advect_two_phase_velocity(dt);
     else advect_velocity(grid_, vel_, dt, scene_.solver.advection, vel_, vel_tmp_, vel_scratch_, &phi_);
     std::swap(vel_, vel_tmp_);

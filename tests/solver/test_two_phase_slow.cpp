@@ -14,8 +14,8 @@ namespace {
 
 TEST(TwoPhaseSlow, AirPocketSceneHoldsWaterVolumeWithinOnePercent) {
   // With the scene's settings (volume correction on) the drift must stay below 1 %; the
-  // uncorrected solver loses about 2 % while the film over the pocket bursts
-  // (docs/design.md), which the frame log below shows when the correction is turned off.
+  // uncorrected solver ends 1.5 % short, from the film over the pocket bursting and the
+  // sloshing after it (docs/design.md).
   Scene s = load_scene_file(std::string(BUBBLES_SOURCE_DIR) + "/scenes/air_pocket.toml");
   ASSERT_TRUE(s.solver.volume_correction);
   Simulation sim(s);

@@ -4,6 +4,7 @@ add_subdirectory(core)
 add_subdirectory(backend)
 add_subdirectory(grid)
 add_subdirectory(levelset)
+add_subdirectory(sph)
 add_subdirectory(scene)
 add_subdirectory(io)
 add_subdirectory(solver)
@@ -12,5 +13,5 @@ add_subdirectory(bench)
 
 add_library(bubbles_sim INTERFACE)
 target_link_libraries(bubbles_sim INTERFACE
-  bubbles_core bubbles_backend bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_scene bubbles_io
+  bubbles_core bubbles_backend bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_sph bubbles_scene bubbles_io
   bubbles_solver bubbles_validation bubbles_bench)

@@ -45,7 +45,17 @@ Simulation::Simulation(const Scene& scene)
     phi_(i, j, k) = clampv(initial_water_sdf(scene_.water, scene_.air, grid_.cell_center(i, j, k)), -band, band);
   });
   extrapolate_into_solids(solids_, phi_, kBandCells);
-  initial_volume_ = water_volume();
+  {
+    // The reference volume is measured on a reinitialised copy: a water box whose faces
+    // lie on the domain walls has phi = -dx/2 in the wall cells (distance to the box
+    // face), which the smeared Heaviside counts as half air, while after the first
+    // reinitialisation those cells are deep water (3 % of air_pocket.toml's water).
+    const Array3f start = phi_;
+    reinitialize(grid_, phi_, kBandCells);
+    extrapolate_into_solids(solids_, phi_, kBandCells);
+    initial_volume_ = water_volume();
+    phi_ = start;
+  }
   vel_.resize(grid_);
   vel_tmp_.resize(grid_);
   vel_scratch_.resize(grid_);
@@ -260,7 +270,14 @@ StepStats Simulation::step(double dt_in) {
     }
     if (pls_) {
       pls_->adjust_radii(phi_);
-      if ((steps_ + 1) % kReseedEvery == 0) pls_->reseed(phi_);
+      if ((steps_ + 1) % kReseedEvery == 0) {
+        // Two-phase: particles escaped by more than 1.5 r_p are features below the
+        // grid's resolution; left in the set they re-imprint sub-cell blobs at every
+        // correction and roughen the interface (docs/design.md). They leave the set here
+        // (the bubbles issue turns escaped air into SPH bubbles through the same call).
+        if (two_phase()) pls_->take_escaped(phi_, 0);
+        pls_->reseed(phi_);
+      }
     }
   }
   if (scene_.solver.volume_correction) correct_volume();

@@ -82,6 +82,10 @@ class Simulation {
   int64_t steps_taken() const { return steps_; }
   /// Water volume (m^3) from the level set.
   double water_volume() const;
+  /// Water volume (m^3) of the initial level set once reinitialised (distances measured
+  /// from the interface, not from shape faces lying on the walls): the reference for
+  /// volume drift and the target of solver.volume_correction.
+  double reference_volume() const { return initial_volume_; }
   /// Max |u| (m/s) at cell centres in or next to water (free surface) or anywhere
   /// (two-phase, where the air moves too).
   double max_speed() const;

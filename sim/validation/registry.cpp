@@ -14,7 +14,7 @@ const std::vector<ValidationCase>& validation_cases() {
       {"hydrostatic", "Water at rest in a tank for 1 s: spurious velocity and pressure error",
        {"res", "scheme"}, &run_hydrostatic},
       {"hysing", "Hysing et al. 2009 rising bubble (case 1: ratio 10, case 2: ratio 1000) against TP2D",
-       {"case", "res", "scheme", "cfl", "method", "t-end"}, &run_hysing},
+       {"case", "res", "scheme", "cfl", "method", "t-end", "trace"}, &run_hysing},
       {"still-column", "Flat water/air interface at rest (two-phase): spurious velocity after 1 s",
        {"ratio", "res", "tolerance", "t-end"}, &run_still_column},
       {"advection-order", "Measured convergence order of advection on a smooth rotating field",

@@ -2,7 +2,10 @@
 // water/air column at rest.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
+#include "sim/core/error.h"
 #include "sim/core/parallel.h"
 #include "sim/core/timer.h"
 #include "sim/levelset/level_set.h"
@@ -79,6 +82,7 @@ nlohmann::json run_hysing(const ValidateOptions& o) {
   const int which = o.get_int("case", 1, 1, 2);
   const int res = o.get_int("res", 40, 10, 640);
   const double t_end = o.get_double("t-end", 3.0, 0.01, 3.0);
+  const std::string trace_path = o.get_string("trace", "");
   Scene s = validation_slab_scene(1.0f, 2.0f, res);
   s.domain.walls = {WallType::Closed, WallType::Closed, WallType::NoSlip,
                     WallType::NoSlip, WallType::Closed, WallType::Closed};
@@ -111,6 +115,13 @@ nlohmann::json run_hysing(const ValidateOptions& o) {
   const BubbleShape2D start = measure_bubble_2d(sim.grid(), sim.phi(), &sim.velocity());
   double area_drift = 0;
   int steps = 0, p_iter_max = 0, v_iter_max = 0;
+  // --trace FILE: one line per step "t v_c circularity y_c area" for plots.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
+  if (!trace_path.empty()) {
+    trace.reset(std::fopen(trace_path.c_str(), "w"));
+    if (!trace) throw InputError("--trace", 0, "trace", "cannot open " + trace_path + " for writing", "a writable file path");
+    std::fprintf(trace.get(), "# t v_c circularity y_c area\n");
+  }
   while (sim.time() < t_end - 1e-9) {
     const double dt = std::min(sim.stable_dt(), t_end - sim.time());
     const StepStats st = sim.step(dt);
@@ -122,6 +133,7 @@ nlohmann::json run_hysing(const ValidateOptions& o) {
     if (b.circularity < c_min) c_min = b.circularity, t_c_min = sim.time();
     yc_end = b.centroid_y;
     area_drift = std::max(area_drift, std::fabs(b.area / start.area - 1.0));
+    if (trace) std::fprintf(trace.get(), "%.6f %.6f %.6f %.6f %.6e\n", sim.time(), b.rise_velocity, b.circularity, b.centroid_y, b.area);
   }
   nlohmann::json j;
   j["case"] = "hysing";

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "sim/scene/scene_loader.h"
@@ -14,12 +15,20 @@ namespace {
 
 TEST(TwoPhaseSlow, AirPocketSceneHoldsWaterVolumeWithinOnePercent) {
   // With the scene's settings (volume correction on) the drift must stay below 1 %; the
-  // uncorrected solver ends 1.5 % short, from the film over the pocket bursting and the
-  // sloshing after it (docs/design.md).
+  // uncorrected solver ends 1.25 % off (docs/design.md).
   Scene s = load_scene_file(std::string(BUBBLES_SOURCE_DIR) + "/scenes/air_pocket.toml");
   ASSERT_TRUE(s.solver.volume_correction);
   Simulation sim(s);
-  const double v0 = sim.water_volume();
+  const double v0 = sim.reference_volume();
+  auto deep_air_cells = [&] {  // air cells more than 6 cm under the initial water line
+    int64_t n = 0;
+    for (int k = 0; k < sim.grid().res.z; ++k)
+      for (int j = 0; j < sim.grid().res.y; ++j)
+        for (int i = 0; i < sim.grid().res.x; ++i)
+          if (sim.grid().cell_center(i, j, k).y < 0.30f && sim.phi()(i, j, k) > 0) ++n;
+    return n;
+  };
+  const int64_t pocket0 = deep_air_cells();
   double drift = 0;
   for (int f = 0; f < s.output.frames; ++f) {
     const FrameStats fs = sim.advance_frame();
@@ -28,6 +37,11 @@ TEST(TwoPhaseSlow, AirPocketSceneHoldsWaterVolumeWithinOnePercent) {
                 fs.max_speed);
   }
   EXPECT_LE(drift, 0.01);
+  // The pocket broke through the surface: under a quarter of its cells' worth of air is
+  // left 6 cm or more under the water line (troughs of the sloshing surface and small
+  // entrained pockets; measured on the cached frames: the pocket's top reaches the
+  // surface by frame 7 and the deep air falls to ~15 % by frame 16).
+  EXPECT_LT(deep_air_cells(), pocket0 / 4) << "of " << pocket0;
 }
 
 }  // namespace

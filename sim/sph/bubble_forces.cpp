@@ -1,0 +1,149 @@
+// Per-bubble coupling forces (Hong et al. 2008, eqs. 5, 6, §4.3, §4.4) and the physical
+// preset; derivation of every coefficient in docs/bubbles.md.
+#include "sim/sph/bubble_forces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include "sim/core/error.h"
+#include "sim/core/parallel.h"
+#include "sim/core/rng.h"
+
+namespace bubbles {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double gravity_norm(const FluidProps& f) { return double(length(f.gravity)); }
+
+// SplitMix64 finaliser (Steele et al. 2014): a bijective 64-bit mixer.
+uint64_t mix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Symmetric uniform variate on {(k + 1/2) 2^-23 - 1 : k in [0, 2^24)}: mean exactly 0.
+float symmetric_uniform(Pcg32& rng) {
+  const uint32_t k = rng.next_u32() >> 8;
+  return float((double(k) + 0.5) * (1.0 / 8388608.0) - 1.0);
+}
+
+}  // namespace
+
+BubblePreset BubblePreset::physical(WaterKind water) {
+  BubblePreset p;
+  p.water = water;
+  p.drag_on = true;
+  p.drag_law = DragLaw::kTomiyama;
+  p.lift_on = true;
+  p.lift_cl = 0.5f;        // Auton 1987, inviscid sphere in weak shear
+  p.added_mass_cm = 0.5f;  // potential flow round a sphere (Lamb)
+  p.buoyancy_on = true;
+  p.buoyancy_mode = BuoyancyMode::kVolume;
+  p.terminal_model = TerminalModel::kDragLaw;
+  // k_t = 2 (Delta rho/rho_eff) |g| / U_t: the linearised drag rate at the 3 mm terminal
+  // speed (docs/bubbles.md §4); U_t(3 mm) ~ 0.252 m/s, rho_eff ~ rho_w/2 -> 155 1/s.
+  p.terminal_rate = 155.0f;
+  p.terminal_slope = 168.0f;  // U_t(3 mm)/1.5 mm, for TerminalModel::kLinear
+  p.disturbance_on = false;   // heuristic (§4.3): no physical value; scenes switch it on
+  p.disturbance_accel = 0.5f;
+  return p;
+}
+
+double bubble_reynolds(double speed, double d, const FluidProps& f) { return f.rho_w * speed * d / f.mu_w; }
+
+double bubble_eotvos(double d, const FluidProps& f) { return (f.rho_w - f.rho_a) * gravity_norm(f) * d * d / f.sigma; }
+
+double tomiyama_drag_coefficient(double re, double eo, WaterKind water) {
+  if (!(re > 0.0)) return std::numeric_limits<double>::infinity();
+  const double schiller = 1.0 + 0.15 * std::pow(re, 0.687);
+  const double shape = 8.0 / 3.0 * eo / (eo + 4.0);
+  if (water == WaterKind::kClean) return std::max(std::min(16.0 / re * schiller, 48.0 / re), shape);
+  return std::max(24.0 / re * schiller, shape);
+}
+
+double drag_k_for(double r, double speed, const BubblePreset& p) {
+  if (p.drag_law == DragLaw::kConstant) return double(p.drag_k);
+  const double d = 2.0 * r;
+  const double re = bubble_reynolds(std::max(speed, 1e-9), d, p.fluid);
+  return 0.5 * tomiyama_drag_coefficient(re, bubble_eotvos(d, p.fluid), p.water) * p.fluid.rho_w * kPi;
+}
+
+float effective_mass(float r, const BubblePreset& p) {
+  return float((p.fluid.rho_a + double(p.added_mass_cm) * p.fluid.rho_w) * double(bubble_volume(r)));
+}
+
+Vec3f disturbance_force(uint64_t seed, uint64_t bubble_id, uint64_t step, float accel, float m_eff) {
+  const uint64_t key = mix64(mix64(mix64(seed) ^ bubble_id) ^ step);
+  Pcg32 rng(key, bubble_id);
+  const float a = accel * m_eff;
+  const float x = symmetric_uniform(rng);
+  const float y = symmetric_uniform(rng);
+  const float z = symmetric_uniform(rng);
+  return Vec3f{x, y, z} * a;
+}
+
+double terminal_speed_for_radius(double r, const BubblePreset& p) {
+  if (p.terminal_model == TerminalModel::kLinear) return double(p.terminal_slope) * r;
+  return terminal_velocity(2.0 * r, p);
+}
+
+double terminal_velocity(double d, const BubblePreset& p) {
+  BUBBLES_CHECK_GT(d, 0.0);
+  const double r = 0.5 * d;
+  const double f_b = (p.fluid.rho_w - p.fluid.rho_a) * gravity_norm(p.fluid) * kPi * d * d * d / 6.0;
+  // excess(U) = drag(U) - buoyancy, monotonically increasing in U (docs/bubbles.md §3).
+  auto excess = [&](double u) { return drag_k_for(r, u, p) * r * r * u * u - f_b; };
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60 && excess(hi) < 0.0; ++i) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) < 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double mendelson_velocity(double d, const FluidProps& f) {
+  return std::sqrt(2.0 * f.sigma / (f.rho_w * d) + gravity_norm(f) * d / 2.0);
+}
+
+void add_bubble_coupling_forces(BubbleParticles& p, const BubbleCouplingInputs& in, const BubblePreset& preset,
+                                ForceWrite mode) {
+  const size_t n = p.size();
+  BUBBLES_CHECK_EQ(in.u.size(), n);
+  BUBBLES_CHECK(!preset.lift_on || in.omega.size() == n);
+  BUBBLES_CHECK(in.lone.empty() || in.lone.size() == n);
+  BUBBLES_CHECK(in.ids.empty() || in.ids.size() == n);
+  const float rho_w = float(preset.fluid.rho_w), rho_a = float(preset.fluid.rho_a);
+  const Vec3f up = normalize(-preset.fluid.gravity);
+  const float k_lift = preset.lift_k();
+  parallel_for(int64_t(n), [&](int64_t i) {
+    const size_t k = size_t(i);
+    const float r = p.radius[k];
+    const float V = bubble_volume(r);
+    const float m_eff = effective_mass(r, preset);
+    const Vec3f v_rel = p.velocity(k) - in.u[k];
+    Vec3f f{};
+    if (preset.drag_on) f += drag_force(v_rel, r, float(drag_k_for(r, double(length(v_rel)), preset)));
+    if (preset.lift_on) f += lift_force(v_rel, in.omega[k], V, k_lift);
+    if (preset.buoyancy_on) {
+      if (preset.buoyancy_mode == BuoyancyMode::kVolume) {
+        f += buoyancy_force(V, rho_w, rho_a, preset.fluid.gravity);
+      } else {
+        const double u_t = terminal_speed_for_radius(r, preset);
+        const float drag_ut = preset.drag_on ? float(drag_k_for(r, u_t, preset) * double(r) * r * u_t * u_t) : 0.0f;
+        f += terminal_force(dot(v_rel, up), float(u_t), preset.terminal_rate, m_eff, drag_ut, up);
+      }
+    }
+    if (preset.disturbance_on && (in.lone.empty() || in.lone[k] != 0)) {
+      const uint64_t id = in.ids.empty() ? uint64_t(k) : uint64_t(in.ids[k]);
+      f += disturbance_force(in.seed, id, in.step, preset.disturbance_accel, m_eff);
+    }
+    if (mode == ForceWrite::kAdd) f += p.force(k);
+    p.set_force(k, f);
+  });
+}
+
+}  // namespace bubbles

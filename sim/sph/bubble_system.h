@@ -1,0 +1,170 @@
+#pragma once
+/// The SPH bubble driver (Hong et al. 2008, "Bubbles Alive", §3.2-§4): owns the bubble
+/// particles, spawns them (emitters, escaped air particles of the particle level set),
+/// advances them in CFL-limited substeps inside one grid step, pops them at the free
+/// surface and hands the reactions of drag and lift to the grid ONCE per grid step (§3.3).
+///
+/// Per advance() (one grid step dt_grid):
+///   1. emit (emitters), drop bubbles sitting in obstacle cells, clamp them into the domain;
+///   2. omega = curl u on the grid, once (the grid does not change during the substeps);
+///   3. substeps until dt_grid is covered, each
+///        dt_sub = min(remaining, dt_grid / min_substeps, cfl * r_min / s_max)
+///      (s_max the largest |v| or |u| at a bubble at the substep's start), but never less
+///      than remaining / (max_substeps - taken), so at most max_substeps are taken:
+///        neighbour grid -> u, omega at bubbles -> SPH density + pair forces (eqs. 3, 4,
+///        7, 8) -> buoyancy / disturbance (§4.3, §4.4) -> lift (eq. 6) -> velocity update
+///        semi-implicit in drag (eq. 5) -> reaction impulse into the ReactionAccumulator ->
+///        move, with walls and obstacles -> pop bubbles whose centre is in air (phi > 0);
+///   4. accumulator.apply_to(external_accel, dt_grid, rho_water), once.
+///
+/// Integration (a = F / m_eff, m_eff = effective_mass(r), bubble_forces.h). Drag is
+/// linearised about the substep's old relative speed, c = k_drag(|v_rel|) r^2 |v_rel|
+/// (kg/s), and taken implicitly (the paper's sequential Euler, eq. 3 text, with the stiff
+/// term implicit):
+///     v' = (v + dt/m (F_nw + F_lift + c u)) / (1 + dt c / m),   x' = x + v' dt,
+/// F_nw = pair + buoyancy + disturbance forces (not exchanged with the water). This is
+/// unconditionally stable in drag (v' lies between v + dt F/m and u), so the drag
+/// relaxation time m/c (~6 ms at 3 mm) does not limit dt_sub; its fixed point is exactly
+/// the steady state of the explicit force balance (terminal velocity is unbiased).
+///
+/// Momentum exchange. The water's reaction impulse of one substep is
+///     J_n = -(m_n (v'_n - v_n) - dt F_nw,n)      (= -(f_drag,eff + f_lift) dt, eqs. 5-6),
+/// evaluated in double from the stored float velocities, so the bubbles' momentum change
+/// plus the impulse handed to the grid equals dt sum F_nw exactly (to double rounding):
+/// zero when buoyancy and disturbance are off and the pair forces cancel (pressure and
+/// cohesion are antisymmetric; vorticity confinement is not, see sph_forces.h).
+/// Walls and obstacles remove a bubble's normal velocity without a reaction (the solid
+/// absorbs it), so exchange is exact only for bubbles that touch nothing.
+///
+/// Popping (§3.3, "reaction forces to model the popping of bubbles"): a bubble whose
+/// centre has phi > 0 (trilinear sample of the water level set) after a move is removed
+/// and its momentum m_eff v is added to the water faces around it as an impulse (same
+/// trilinear spreading). CHOICE: m_eff includes the added mass of the water carried
+/// along, which is exactly what the water keeps when the air vanishes; total momentum
+/// (bubbles + grid impulse) is therefore conserved by popping too.
+///
+/// Bubble cap: at most settings.max_bubbles live bubbles. POLICY: new bubbles (emitter,
+/// escaped particles, add_bubble) are refused once the cap is reached and counted in
+/// BubbleStepStats::refused_cap / refused_total(); existing bubbles are never culled.
+///
+/// Determinism: every per-bubble kernel writes only its own outputs, reductions use the
+/// fixed-chunk parallel_reduce, and the emitters draw from Pcg32 streams keyed by
+/// (seed, emitter index): results are bitwise identical for any thread count and
+/// reproducible from the seed.
+///
+/// Units SI (m, s, kg, N); positions world m; bubble index n in [0, particles().size()).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+#include "sim/core/array3.h"
+#include "sim/core/rng.h"
+#include "sim/core/vec.h"
+#include "sim/grid/mac_grid.h"
+#include "sim/levelset/particle_level_set.h"
+#include "sim/sph/bubble_forces.h"
+#include "sim/sph/bubble_particles.h"
+#include "sim/sph/grid_transfer.h"
+#include "sim/sph/neighbor_grid.h"
+#include "sim/sph/sph_forces.h"
+
+namespace bubbles {
+
+/// A box source of bubbles (e.g. seeded at the bottom of calm water, Fig. 3).
+struct BubbleEmitter {
+  Vec3f lo{}, hi{};        ///< box corners (world m); positions are uniform in [lo, hi)
+  float rate = 0.0f;       ///< bubbles per second; fractional counts carry over between steps
+  float r_min = 0.0f;      ///< smallest radius (m)
+  float r_max = 0.0f;      ///< largest radius (m); radii are uniform in r on [r_min, r_max)
+  Vec3f velocity{};        ///< initial velocity (m/s)
+};
+
+/// Everything the bubble driver needs; the physics lives in sph and preset.
+struct BubbleSystemSettings {
+  SphForceParams sph;                                 ///< pair terms, eqs. (3), (4), (7), (8)
+  BubblePreset preset = BubblePreset::physical();     ///< coupling terms + fluid (gravity)
+  float cfl = 0.5f;          ///< a bubble moves at most cfl * (smallest radius) per substep
+  int max_substeps = 64;     ///< hard cap on substeps per grid step (dt_sub grows to fit)
+  int min_substeps = 1;      ///< at least this many substeps per grid step (dt_sub <= dt_grid/min)
+  size_t max_bubbles = 100000;  ///< cap on live bubbles; new ones are refused beyond it
+  uint64_t seed = 1;         ///< scene seed: emitters and disturbance
+  std::vector<BubbleEmitter> emitters;
+};
+
+/// What one advance() did.
+struct BubbleStepStats {
+  int substeps = 0;            ///< substeps taken
+  float dt_sub_min = 0.0f;     ///< smallest substep (s)
+  size_t bubbles = 0;          ///< live bubbles at the end
+  size_t emitted = 0;          ///< bubbles created by the emitters this step
+  size_t popped = 0;           ///< bubbles removed at the free surface (phi > 0)
+  size_t refused_cap = 0;      ///< emitter bubbles refused because the cap was reached
+  size_t refused_solid = 0;    ///< emitter bubbles refused because they fell in an obstacle
+  size_t removed_in_solid = 0; ///< bubbles (added from outside) found inside an obstacle, dropped
+  std::array<double, 3> impulse_to_grid{};  ///< total impulse handed to the grid (N s)
+};
+
+/// The SPH bubble set and its time stepping (see the file comment).
+class BubbleSystem {
+ public:
+  /// Takes the settings (validated: cfl > 0, 1 <= min_substeps <= max_substeps,
+  /// emitter radii 0 < r_min <= r_max, rate >= 0; InputError otherwise).
+  explicit BubbleSystem(BubbleSystemSettings settings);
+
+  /// Adds one bubble at pos (world m) with velocity vel (m/s) and radius r (m > 0).
+  /// Returns false (and counts a cap refusal) when max_bubbles is reached. Position is
+  /// checked against the domain/obstacles at the next advance().
+  bool add_bubble(Vec3f pos, Vec3f vel, float r);
+  /// Turns escaped AIR particles (sign > 0) of the particle level set, found inside the
+  /// water, into bubbles at rest with the particle's radius (so the air volume 4/3 pi r^3
+  /// is preserved). Water particles (sign <= 0) are ignored. Returns how many were added
+  /// (the rest are refused by the cap and counted).
+  size_t add_escaped(const std::vector<EscapedParticle>& escaped);
+
+  /// Advances the bubbles over one grid step dt_grid (s) in the water velocity u (m/s,
+  /// MAC faces of g) with water level set phi (cells of g, negative in water; an empty
+  /// array means water everywhere, nothing pops), inside the walls/obstacles of solid.
+  /// ADDS the accumulated reactions (drag, lift, popping) to external_accel (m/s^2, MAC
+  /// faces, sized for g) once, as J_f / (rho_water dx^3 dt_grid). u is not modified.
+  BubbleStepStats advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
+                          float dt_grid, MacVelocity& external_accel, float rho_water);
+
+  /// The bubbles (SoA). Forces hold the last substep's non-drag forces.
+  const BubbleParticles& particles() const { return p_; }
+  /// Stable id of every bubble (index n as particles()), the disturbance key.
+  std::span<const uint32_t> ids() const { return ids_; }
+  /// Effective mass m_eff (kg) of bubble n (added mass included, bubble_forces.h).
+  float effective_mass_of(size_t n) const { return effective_mass(p_.radius[n], s_.preset); }
+  /// Total bubble momentum sum_n m_eff,n v_n (N s, per component), in double.
+  std::array<double, 3> momentum() const;
+  /// The reactions of the last advance() (face impulses, totals).
+  const ReactionAccumulator& reactions() const { return acc_; }
+  /// Total number of bubbles ever refused by the cap.
+  size_t refused_total() const { return refused_total_; }
+  /// The settings.
+  const BubbleSystemSettings& settings() const { return s_; }
+
+ private:
+  void emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st);
+  void substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi, float dt,
+               BubbleStepStats& st);
+  void remove_flagged(size_t* counter);  // drops bubbles with flag_ set, adds the count
+
+  BubbleSystemSettings s_;
+  BubbleParticles p_;
+  std::vector<uint32_t> ids_;
+  uint32_t next_id_ = 0;
+  uint64_t step_ = 0;  // substep counter (disturbance key)
+  size_t refused_total_ = 0;
+  size_t pending_refusals_ = 0;  // refusals of add_bubble/add_escaped since the last advance
+  std::vector<Pcg32> emitter_rng_;
+  std::vector<double> emitter_carry_;  // fractional bubbles owed per emitter
+  ReactionAccumulator acc_;
+  NeighborGrid ngrid_;
+  std::array<Array3f, 3> omega_grid_;
+  // Scratch (per bubble).
+  std::vector<Vec3f> u_at_, w_at_, f_nw_, impulse_;
+  std::vector<uint8_t> lone_, flag_;
+};
+
+}  // namespace bubbles

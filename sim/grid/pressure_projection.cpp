@@ -44,6 +44,24 @@ inline double net_outflow(const MacVelocity& u, int i, int j, int k) {
          double(u[2](i, j, k + 1)) - u[2](i, j, k);
 }
 
+/// Calls f(a, i, j, k, c0, c1) for every face (i,j,k) of every axis a, in parallel over
+/// rows of faces: c0 and c1 are the padded indices of the cells below and above it
+/// along a (ghost cells at the domain border).
+template <class F>
+void for_each_face(const GridDesc& g, const PaddedLayout& l, F&& f) {
+  const int64_t stride[3] = {1, l.sy, l.sz};
+  for (int a = 0; a < 3; ++a) {
+    const Vec3i fr = g.face_res(a);
+    for_rows(fr.y, fr.z, [&](int64_t r) {
+      const int j = int(r % fr.y), k = int(r / fr.y);
+      for (int i = 0; i < fr.x; ++i) {
+        const int64_t c1 = l.index(i, j, k);
+        f(a, i, j, k, c1 - stride[a], c1);
+      }
+    });
+  }
+}
+
 /// Calls f(c, i, j, k) for every interior unknown (kWater) cell of a padded layout, in
 /// parallel over rows; every other interior cell gets diag = 0 and b = 0.
 template <class F>
@@ -107,6 +125,9 @@ void PressureProjection::classify(const GridDesc& g, const SolidBoundary& solids
       kind_[size_t(base + i)] = solid ? kSolid : ((all || phi(i, j, k) < 0.0f) ? kWater : kAir);
     }
   });
+  // Multigrid roles of every padded cell, ghosts included (pinning later edits them).
+  uint8_t* role = mg_.fine().type.data();
+  for (int64_t c = 0; c < l.count; ++c) role[c] = poisson_role(kind_[size_t(c)]);
 }
 
 double PressureProjection::jump(float phi0, float phi1, float kappa0, float kappa1) const {
@@ -125,19 +146,9 @@ double PressureProjection::surface_value(float phi_w, float phi_a, float kappa_w
 
 void PressureProjection::zero_blocked_faces(const GridDesc& g, MacVelocity& u) {
   // Blocked faces carry the static solid's velocity, 0 (no-through flow).
-  const PaddedLayout& l = layout_;
-  const int64_t stride[3] = {1, l.sy, l.sz};
-  for (int a = 0; a < 3; ++a) {
-    Array3f& ua = u[a];
-    const Vec3i fr = g.face_res(a);
-    for_rows(fr.y, fr.z, [&](int64_t r) {
-      const int j = int(r % fr.y), k = int(r / fr.y);
-      for (int i = 0; i < fr.x; ++i) {
-        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
-        if (kind_[size_t(c0)] == kSolid || kind_[size_t(c1)] == kSolid) ua(i, j, k) = 0.0f;
-      }
-    });
-  }
+  for_each_face(g, layout_, [&](int a, int i, int j, int k, int64_t c0, int64_t c1) {
+    if (kind_[size_t(c0)] == kSolid || kind_[size_t(c1)] == kSolid) u[a](i, j, k) = 0.0f;
+  });
 }
 
 void PressureProjection::assemble_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
@@ -145,32 +156,22 @@ void PressureProjection::assemble_two_phase(const GridDesc& g, const Array3f& ph
   const int64_t stride[3] = {1, l.sy, l.sz};
   zero_blocked_faces(g, u);
   PoissonLevel& F = mg_.fine();
-  uint8_t* role = F.type.data();
-  for (int64_t c = 0; c < l.count; ++c) role[c] = poisson_role(kind_[size_t(c)]);  // ghosts too
   const PhaseProperties m{rho_water_, rho_air_, 0.0f, 0.0f};
   // Face coefficients w_f of eq. (P3) on every face of the padded grid that has an
   // interior cell on one side: 0 next to a solid, the face's own conductance (one cell's
   // density) towards an open ghost.
-  for (int a = 0; a < 3; ++a) {
-    float* coef = F.coef[size_t(a)].data();
-    const Vec3i fr = g.face_res(a);
-    const Vec3i o = axis_offset(a);
-    for_rows(fr.y, fr.z, [&](int64_t r) {
-      const int j = int(r % fr.y), k = int(r / fr.y);
-      for (int i = 0; i < fr.x; ++i) {
-        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
-        const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
-        float w = 0.0f;
-        if (k0 != kSolid && k1 != kSolid) {
-          const bool in0 = k0 != kOpen, in1 = k1 != kOpen;  // interior cells
-          const float p0 = in0 ? phi(i - o.x, j - o.y, k - o.z) : phi(i, j, k);
-          const float p1 = in1 ? phi(i, j, k) : p0;
-          w = rho_water_ / face_density(p0, p1, m);
-        }
-        coef[c1] = w;
-      }
-    });
-  }
+  for_each_face(g, l, [&](int a, int i, int j, int k, int64_t c0, int64_t c1) {
+    const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
+    float w = 0.0f;
+    if (k0 != kSolid && k1 != kSolid) {
+      const Vec3i o = axis_offset(a);
+      const bool in0 = k0 != kOpen, in1 = k1 != kOpen;  // interior cells
+      const float p0 = in0 ? phi(i - o.x, j - o.y, k - o.z) : phi(i, j, k);
+      const float p1 = in1 ? phi(i, j, k) : p0;
+      w = rho_water_ / face_density(p0, p1, m);
+    }
+    F.coef[size_t(a)][size_t(c1)] = w;
+  });
   // Eq. (P3): diagonal, right side with the jumps.
   float* diag = F.diag.data();
   double* b = r_.data();
@@ -211,9 +212,7 @@ void PressureProjection::assemble(const GridDesc& g, const Array3f& phi, MacVelo
   // Eq. (P1): diagonal sum of face weights, right side minus the net outflow (m/s).
   PoissonLevel& F = mg_.fine();
   float* diag = F.diag.data();
-  uint8_t* role = F.type.data();
   double* b = r_.data();
-  for (int64_t c = 0; c < l.count; ++c) role[c] = poisson_role(kind_[size_t(c)]);  // ghosts too
   for_each_unknown(l, kind_, diag, b, [&](int64_t c, int i, int j, int k) {
     const float phi_c = phi(i, j, k);
     const int idx[3] = {i, j, k};
@@ -315,92 +314,70 @@ double PressureProjection::pinned_residual() const {
   return m;
 }
 
-void PressureProjection::update_velocity(const GridDesc& g, const Array3f& phi, MacVelocity& u, float scale) {
+void PressureProjection::update_velocity(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
   // Eq. (P2): u -= dt/rho grad p, with the ghost-fluid theta on faces to air.
-  const PaddedLayout& l = layout_;
-  const int64_t stride[3] = {1, l.sy, l.sz};
   const double* x = x_.data();
-  for (int a = 0; a < 3; ++a) {
-    Array3f& ua = u[a];
-    Array3u8& valid = face_valid_[size_t(a)];
-    const Vec3i fr = g.face_res(a);
+  for_each_face(g, layout_, [&](int a, int i, int j, int k, int64_t c0, int64_t c1) {
     const Vec3i o = axis_offset(a);
-    for_rows(fr.y, fr.z, [&](int64_t r) {
-      const int j = int(r % fr.y), k = int(r / fr.y);
-      for (int i = 0; i < fr.x; ++i) {
-        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
-        const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
-        uint8_t set = 0;
-        if (k0 == kSolid || k1 == kSolid) {
-          set = 0;  // blocked: already 0
-        } else if (k0 == kWater && k1 == kWater) {
-          ua(i, j, k) -= float(x[c1] - x[c0]);
-          set = 1;
-        } else if (k0 == kWater) {
-          const float phi_w = phi(i - o.x, j - o.y, k - o.z);
-          const float phi_n = k1 == kAir ? phi(i, j, k) : 0.0f;
-          const float w = face_weight(k1, phi_w, phi_n);
-          const double xi = (k1 == kAir && sigma_scale_ != 0)
-                                ? surface_value(phi_w, phi_n, kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k))
-                                : 0.0;
-          ua(i, j, k) -= float((xi - x[c0]) * w);
-          set = 1;
-        } else if (k1 == kWater) {
-          const float phi_w = phi(i, j, k);
-          const float phi_n = k0 == kAir ? phi(i - o.x, j - o.y, k - o.z) : 0.0f;
-          const float w = face_weight(k0, phi_w, phi_n);
-          const double xi = (k0 == kAir && sigma_scale_ != 0)
-                                ? surface_value(phi_w, phi_n, kappa_(i, j, k), kappa_(i - o.x, j - o.y, k - o.z))
-                                : 0.0;
-          ua(i, j, k) -= float((x[c1] - xi) * w);
-          set = 1;
-        }
-        valid(i, j, k) = set;
-      }
-    });
-  }
-  // Pressure (Pa) = x rho dx / dt.
-  parallel_for_3d(g.res, [&](int i, int j, int k) { pressure_(i, j, k) = float(x[l.index(i, j, k)] * double(scale)); });
+    Array3f& ua = u[a];
+    const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
+    uint8_t set = 0;
+    if (k0 == kSolid || k1 == kSolid) {
+      set = 0;  // blocked: already 0
+    } else if (k0 == kWater && k1 == kWater) {
+      ua(i, j, k) -= float(x[c1] - x[c0]);
+      set = 1;
+    } else if (k0 == kWater) {
+      const float phi_w = phi(i - o.x, j - o.y, k - o.z);
+      const float phi_n = k1 == kAir ? phi(i, j, k) : 0.0f;
+      const float w = face_weight(k1, phi_w, phi_n);
+      const double xi = (k1 == kAir && sigma_scale_ != 0)
+                            ? surface_value(phi_w, phi_n, kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k))
+                            : 0.0;
+      ua(i, j, k) -= float((xi - x[c0]) * w);
+      set = 1;
+    } else if (k1 == kWater) {
+      const float phi_w = phi(i, j, k);
+      const float phi_n = k0 == kAir ? phi(i - o.x, j - o.y, k - o.z) : 0.0f;
+      const float w = face_weight(k0, phi_w, phi_n);
+      const double xi = (k0 == kAir && sigma_scale_ != 0)
+                            ? surface_value(phi_w, phi_n, kappa_(i, j, k), kappa_(i - o.x, j - o.y, k - o.z))
+                            : 0.0;
+      ua(i, j, k) -= float((x[c1] - xi) * w);
+      set = 1;
+    }
+    face_valid_[size_t(a)](i, j, k) = set;
+  });
 }
 
 void PressureProjection::update_velocity_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u) {
   // Eq. (P3) update: u -= w_f (x_n - x_c - J) on every face between open cells; the open
   // ghost holds p = 0 on the wall plane (weight w / theta_open).
-  const PaddedLayout& l = layout_;
-  const int64_t stride[3] = {1, l.sy, l.sz};
   const double* x = x_.data();
   const bool st = sigma_scale_ != 0;
-  for (int a = 0; a < 3; ++a) {
-    Array3f& ua = u[a];
+  for_each_face(g, layout_, [&](int a, int i, int j, int k, int64_t c0, int64_t c1) {
+    const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
     Array3u8& valid = face_valid_[size_t(a)];
-    const float* coef = mg_.fine().coef[size_t(a)].data();
-    const Vec3i fr = g.face_res(a);
-    const Vec3i o = axis_offset(a);
-    for_rows(fr.y, fr.z, [&](int64_t r) {
-      const int j = int(r % fr.y), k = int(r / fr.y);
-      for (int i = 0; i < fr.x; ++i) {
-        const int64_t c1 = l.index(i, j, k), c0 = c1 - stride[a];
-        const uint8_t k0 = kind_[size_t(c0)], k1 = kind_[size_t(c1)];
-        if (k0 == kSolid || k1 == kSolid) {
-          valid(i, j, k) = 0;
-          continue;
-        }
-        const double w = coef[c1];
-        double dx = 0.0;  // x_1 - x_0 - J_{0->1}
-        if (k0 == kOpen) {
-          dx = x[c1] / kOpenWallTheta;
-        } else if (k1 == kOpen) {
-          dx = -x[c0] / kOpenWallTheta;
-        } else {
-          dx = x[c1] - x[c0];
-          if (st)
-            dx -= jump(phi(i - o.x, j - o.y, k - o.z), phi(i, j, k), kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k));
-        }
-        ua(i, j, k) -= float(w * dx);
-        valid(i, j, k) = 1;
+    if (k0 == kSolid || k1 == kSolid) {
+      valid(i, j, k) = 0;
+      return;
+    }
+    const double w = mg_.fine().coef[size_t(a)][size_t(c1)];
+    double dx = 0.0;  // x_1 - x_0 - J_{0->1}
+    if (k0 == kOpen) {
+      dx = x[c1] / kOpenWallTheta;
+    } else if (k1 == kOpen) {
+      dx = -x[c0] / kOpenWallTheta;
+    } else {
+      dx = x[c1] - x[c0];
+      if (st) {
+        const Vec3i o = axis_offset(a);
+        dx -= jump(phi(i - o.x, j - o.y, k - o.z), phi(i, j, k), kappa_(i - o.x, j - o.y, k - o.z), kappa_(i, j, k));
       }
-    });
-  }
+    }
+    u[a](i, j, k) -= float(w * dx);
+    valid(i, j, k) = 1;
+  });
 }
 
 ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBoundary& solids, const Array3f& phi,
@@ -567,12 +544,11 @@ ProjectionResult PressureProjection::project(const GridDesc& g, const SolidBound
     result.converged = true;
   }
 
-  if (two_phase_) {
-    update_velocity_two_phase(g, phi, u);
-    parallel_for_3d(g.res, [&](int i, int j, int k) { pressure_(i, j, k) = float(x[l.index(i, j, k)] * double(s.density * g.dx / dt)); });
-  } else {
-    update_velocity(g, phi, u, s.density * g.dx / dt);
-  }
+  if (two_phase_) update_velocity_two_phase(g, phi, u);
+  else update_velocity(g, phi, u);
+  // Pressure (Pa) = x rho dx / dt.
+  const float scale = s.density * g.dx / dt;
+  parallel_for_3d(g.res, [&](int i, int j, int k) { pressure_(i, j, k) = float(x[l.index(i, j, k)] * double(scale)); });
   return result;
 }
 

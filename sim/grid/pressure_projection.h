@@ -119,7 +119,7 @@ class PressureProjection {
   double surface_value(float phi_w, float phi_a, float kappa_w, float kappa_a) const;
   void pin_enclosed_regions();
   double pinned_residual() const;
-  void update_velocity(const GridDesc& g, const Array3f& phi, MacVelocity& u, float scale);
+  void update_velocity(const GridDesc& g, const Array3f& phi, MacVelocity& u);
   void update_velocity_two_phase(const GridDesc& g, const Array3f& phi, MacVelocity& u);
 
   bool two_phase_ = false;

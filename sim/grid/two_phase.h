@@ -10,6 +10,7 @@
 ///   rho_f = theta rho_l + (1 - theta) rho_g,   theta = liquid fraction of the segment  (TP1)
 /// which makes the discrete pressure of a fluid at rest exactly piecewise hydrostatic
 /// (p drops by rho_l g theta dx + rho_g g (1 - theta) dx across the face).
+#include <array>
 #include "sim/core/parallel.h"
 #include "sim/grid/mac_grid.h"
 
@@ -39,19 +40,39 @@ inline float face_density(float phi0, float phi1, const PhaseProperties& m) {
   return th * m.liquid_density + (1.0f - th) * m.gas_density;
 }
 
+/// The cell values (p0 below, p1 above along a) on either side of face (i,j,k) of axis a;
+/// a boundary face (index 0 or res along a) has its one cell on both sides.
+inline void face_cell_values(const GridDesc& g, const Array3f& phi, int a, int i, int j, int k, float& p0,
+                             float& p1) {
+  const Vec3i o = axis_offset(a);
+  const int n = a == 0 ? i : (a == 1 ? j : k);
+  const int lo = n == 0 ? 0 : -1, hi = n == g.res[a] ? -1 : 0;  // clamp to the grid
+  p0 = phi(i + lo * o.x, j + lo * o.y, k + lo * o.z);
+  p1 = phi(i + hi * o.x, j + hi * o.y, k + hi * o.z);
+}
+
 /// Face densities (kg/m^3) for every face of the grid: eq. (TP1) between the two cells;
-/// a boundary face (index 0 or res along its axis) takes the density of its one cell.
+/// a boundary face takes the density of its one cell.
 inline void compute_face_densities(const GridDesc& g, const Array3f& phi, const PhaseProperties& m,
                                    MacVelocity& rho) {
   rho.resize(g);
-  for (int a = 0; a < 3; ++a) {
-    const Vec3i o = axis_offset(a);
+  for (int a = 0; a < 3; ++a)
     parallel_for_3d(g.face_res(a), [&](int i, int j, int k) {
-      const int n = a == 0 ? i : (a == 1 ? j : k);
-      const int lo = n == 0 ? 0 : -1, hi = n == g.res[a] ? -1 : 0;  // clamp to the grid
-      const float p0 = phi(i + lo * o.x, j + lo * o.y, k + lo * o.z);
-      const float p1 = phi(i + hi * o.x, j + hi * o.y, k + hi * o.z);
+      float p0, p1;
+      face_cell_values(g, phi, a, i, j, k, p0, p1);
       rho[a](i, j, k) = face_density(p0, p1, m);
+    });
+}
+
+/// Marks the faces that belong to the liquid: 1 where the mean of the two cells' phi is
+/// negative (boundary faces: their one cell), 0 in the gas.
+inline void mark_liquid_faces(const GridDesc& g, const Array3f& phi, std::array<Array3u8, 3>& liquid) {
+  for (int a = 0; a < 3; ++a) {
+    liquid[size_t(a)].resize(g.face_res(a), 0);
+    parallel_for_3d(g.face_res(a), [&](int i, int j, int k) {
+      float p0, p1;
+      face_cell_values(g, phi, a, i, j, k, p0, p1);
+      liquid[size_t(a)](i, j, k) = p0 + p1 < 0.0f ? 1 : 0;
     });
   }
 }

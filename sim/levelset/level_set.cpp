@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include "sim/core/error.h"
 
 namespace bubbles {
 
@@ -12,10 +13,17 @@ float smeared_heaviside(float phi, float eps) {
   return 0.5f * (1.0f + t + std::sin(std::numbers::pi_v<float> * t) / std::numbers::pi_v<float>);
 }
 
-double level_set_volume(const GridDesc& g, const Array3f& phi) {
+double smeared_delta(double phi, double eps) {
+  return std::fabs(phi) < eps ? (1.0 + std::cos(std::numbers::pi * phi / eps)) / (2.0 * eps) : 0.0;
+}
+
+double level_set_volume(const GridDesc& g, const Array3f& phi, const Array3u8* exclude) {
   const float eps = kHeavisideHalfWidthCells * g.dx;
-  const double inside_cells =
-      parallel_sum(int64_t(phi.count()), [&](int64_t n) { return 1.0 - double(smeared_heaviside(phi[size_t(n)], eps)); });
+  if (exclude) BUBBLES_CHECK(exclude->size() == phi.size());
+  const double inside_cells = parallel_sum(int64_t(phi.count()), [&](int64_t n) {
+    if (exclude && (*exclude)[size_t(n)]) return 0.0;
+    return 1.0 - double(smeared_heaviside(phi[size_t(n)], eps));
+  });
   return inside_cells * double(g.cell_volume());
 }
 

@@ -19,9 +19,14 @@ inline constexpr float kHeavisideHalfWidthCells = 1.5f;
 /// phi and eps in the same unit (m).
 float smeared_heaviside(float phi, float eps);
 
+/// The derivative of H_eps: (1 + cos(pi phi/eps)) / (2 eps) for |phi| < eps, else 0
+/// (1/m). Summed times dx^3 over cells it measures the interface area (m^2).
+double smeared_delta(double phi, double eps);
+
 /// Volume (m^3) of the region phi < 0: sum over cells of (1 - H_eps(phi)) dx^3 with
-/// eps = 1.5 dx. For a slab (res.z == 1) divide by dx to get the area (m^2).
-double level_set_volume(const GridDesc& g, const Array3f& phi);
+/// eps = 1.5 dx. For a slab (res.z == 1) divide by dx to get the area (m^2). Cells with
+/// exclude != 0 (e.g. obstacle cells, whose phi is only an extension) count nothing.
+double level_set_volume(const GridDesc& g, const Array3f& phi, const Array3u8* exclude = nullptr);
 
 /// True when axis a carries derivatives (more than one cell along it).
 inline bool axis_active(const Vec3i& res, int a) { return res[a] > 1; }

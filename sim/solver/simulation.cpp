@@ -138,16 +138,13 @@ void Simulation::advect_two_phase_velocity(float dt) {
   // idea of Boyd & Bridson 2012 (MultiFLIP) on a single grid. Measured in
   // docs/design.md ("Velocity advection per phase").
   constexpr int kSideLayers = 3;  // MacCormack's stencil reaches 2 cells beyond the face
+  mark_liquid_faces(grid_, phi_, face_liquid_);
   for (int liquid = 1; liquid >= 0; --liquid) {
     side_vel_ = vel_;
     for (int a = 0; a < 3; ++a) {
-      const Vec3i o = axis_offset(a);
       side_mask_[a].resize(grid_.face_res(a), 0);
-      parallel_for_3d(grid_.face_res(a), [&](int i, int j, int k) {
-        const int n = a == 0 ? i : (a == 1 ? j : k);
-        const int lo = n == 0 ? 0 : -1, hi = n == grid_.res[a] ? -1 : 0;
-        const float p = phi_(i + lo * o.x, j + lo * o.y, k + lo * o.z) + phi_(i + hi * o.x, j + hi * o.y, k + hi * o.z);
-        side_mask_[a](i, j, k) = (p < 0.0f) == (liquid == 1) ? 1 : 0;
+      parallel_for(int64_t(side_mask_[a].count()), [&](int64_t n) {
+        side_mask_[a][size_t(n)] = face_liquid_[a][size_t(n)] == liquid ? 1 : 0;
       });
     }
     extrapolate_velocity(side_vel_, side_mask_, kSideLayers);
@@ -162,16 +159,11 @@ void Simulation::advect_two_phase_velocity(float dt) {
       own = &phi_scratch_;
     }
     advect_velocity(grid_, vel_, dt, scene_.solver.advection, side_vel_, side_out_, vel_scratch_, own);
-    // extrapolate_velocity marked the extended faces valid; recompute this side's faces.
-    for (int a = 0; a < 3; ++a) {
-      const Vec3i o = axis_offset(a);
-      parallel_for_3d(grid_.face_res(a), [&](int i, int j, int k) {
-        const int n = a == 0 ? i : (a == 1 ? j : k);
-        const int lo = n == 0 ? 0 : -1, hi = n == grid_.res[a] ? -1 : 0;
-        const float p = phi_(i + lo * o.x, j + lo * o.y, k + lo * o.z) + phi_(i + hi * o.x, j + hi * o.y, k + hi * o.z);
-        if ((p < 0.0f) == (liquid == 1)) vel_tmp_[a](i, j, k) = side_out_[a](i, j, k);
+    // Keep the result on this phase's faces (side_mask_ now also holds the extended ones).
+    for (int a = 0; a < 3; ++a)
+      parallel_for(int64_t(vel_tmp_[a].count()), [&](int64_t n) {
+        if (face_liquid_[a][size_t(n)] == liquid) vel_tmp_[a][size_t(n)] = side_out_[a][size_t(n)];
       });
-    }
   }
 }
 
@@ -361,8 +353,7 @@ void Simulation::correct_volume() {
     const double v = water_volume();
     const double area = parallel_sum(int64_t(phi_.count()), [&](int64_t n) {
       if (solids_.solid.count() != 0 && solids_.solid[size_t(n)]) return 0.0;
-      const double p = phi_[size_t(n)];
-      return std::fabs(p) < eps ? (1.0 + std::cos(M_PI * p / eps)) / (2.0 * eps) * cell : 0.0;
+      return smeared_delta(phi_[size_t(n)], eps) * cell;
     });
     if (area <= 0) return;
     const float shift = float((v - initial_volume_) / area);
@@ -371,15 +362,9 @@ void Simulation::correct_volume() {
 }
 
 double Simulation::water_volume() const {
-  if (scene_.obstacles.empty()) return level_set_volume(grid_, phi_);
   // Obstacle cells hold the level set extended into them (a contact condition); they
   // hold no water.
-  Array3f outside = phi_;
-  const float air = kBandCells * grid_.dx;
-  parallel_for(int64_t(outside.count()), [&](int64_t n) {
-    if (solids_.solid[size_t(n)]) outside[size_t(n)] = air;
-  });
-  return level_set_volume(grid_, outside);
+  return level_set_volume(grid_, phi_, scene_.obstacles.empty() ? nullptr : &solids_.solid);
 }
 
 }  // namespace bubbles

@@ -114,7 +114,7 @@ class Simulation {
   std::unique_ptr<ViscositySolver> viscosity_;   // nullptr when the viscosity solve is off
   MacVelocity face_density_;                     // kg/m^3, for the viscosity solve
   MacVelocity side_vel_, side_out_;              // two-phase advection: one phase's field
-  std::array<Array3u8, 3> side_mask_;
+  std::array<Array3u8, 3> side_mask_, face_liquid_;
   Array3f cell_mu_;                              // Pa s, for the viscosity solve
   PhaseTimes phases_;
   double initial_volume_ = 0;   // m^3, the target of volume_correction

@@ -36,6 +36,23 @@ void add_gravity(Tank& t, float dt) {
   for (size_t n = 0; n < t.u[1].count(); ++n) t.u[1][n] -= kG * dt;
 }
 
+/// A 48 x 48 unit slab at rest, no solids, with the signed distance to a circle of
+/// radius R at its centre: air inside (phi > 0) or a water drop (phi < 0 inside).
+Tank circle_slab(float R, bool air_inside) {
+  Tank t;
+  t.g = GridDesc{{48, 48, 1}, 1.0f / 48.0f, {0, 0, 0}};
+  t.phi.resize(t.g.res);
+  t.solids.solid.resize(t.g.res, 0);
+  for (int j = 0; j < t.g.res.y; ++j)
+    for (int i = 0; i < t.g.res.x; ++i) {
+      const Vec3f p = t.g.cell_center(i, j, 0);
+      const float d = std::hypot(p.x - 0.5f, p.y - 0.5f) - R;
+      t.phi(i, j, 0) = air_inside ? -d : d;
+    }
+  t.u.resize(t.g);
+  return t;
+}
+
 class TwoPhaseRatios : public ::testing::TestWithParam<float> {};
 
 TEST_P(TwoPhaseRatios, HydrostaticColumnStaysAtRestWithPiecewiseLinearPressure) {
@@ -107,18 +124,9 @@ TEST(TwoPhaseProjection, StaticBubblePressureJumpIsSigmaOverR) {
   // rest. The surface-tension jump of the ghost-fluid method must give p_in - p_out =
   // sigma / R (2D). Curvature from central differences of a signed distance on a grid
   // with R = 12 dx is accurate to ~1%; we accept 3%.
-  GridDesc g{{48, 48, 1}, 1.0f / 48.0f, {0, 0, 0}};
   const float R = 0.25f;
-  Tank t;
-  t.g = g;
-  t.phi.resize(g.res);
-  t.solids.solid.resize(g.res, 0);
-  for (int j = 0; j < g.res.y; ++j)
-    for (int i = 0; i < g.res.x; ++i) {
-      const Vec3f p = g.cell_center(i, j, 0);
-      t.phi(i, j, 0) = R - std::hypot(p.x - 0.5f, p.y - 0.5f);  // air (phi > 0) inside
-    }
-  t.u.resize(g);
+  Tank t = circle_slab(R, /*air_inside=*/true);
+  const GridDesc& g = t.g;
   ProjectionSettings s = two_phase_settings(1000.0f, 1e-8f);
   s.surface_tension = 0.0728f;
   PressureProjection proj;
@@ -135,18 +143,9 @@ TEST(FreeSurfaceProjection, SurfaceTensionGivesLaplacePressureInADrop) {
   // The free-surface model with surface tension: a water drop of radius R at rest in a
   // slab, no gravity: the Dirichlet value sigma kappa at the surface makes the drop's
   // pressure sigma / R (air at 0).
-  GridDesc g{{48, 48, 1}, 1.0f / 48.0f, {0, 0, 0}};
   const float R = 0.25f;
-  Tank t;
-  t.g = g;
-  t.phi.resize(g.res);
-  t.solids.solid.resize(g.res, 0);
-  for (int j = 0; j < g.res.y; ++j)
-    for (int i = 0; i < g.res.x; ++i) {
-      const Vec3f p = g.cell_center(i, j, 0);
-      t.phi(i, j, 0) = std::hypot(p.x - 0.5f, p.y - 0.5f) - R;
-    }
-  t.u.resize(g);
+  Tank t = circle_slab(R, /*air_inside=*/false);
+  const GridDesc& g = t.g;
   ProjectionSettings s;
   s.surface_tension = 0.0728f;
   s.tolerance = 1e-8f;

@@ -20,6 +20,12 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
       {"viscosity_iterations_max", s.viscosity_iterations_max},
       {"pressure_residual_max", s.pressure_residual_max},
       {"escaped_particles", s.escaped_particles},
+      {"bubbles", s.bubbles},
+      {"bubble_substeps_max", s.bubble_substeps_max},
+      {"bubbles_emitted", s.bubbles_emitted},
+      {"bubbles_from_air", s.bubbles_from_air},
+      {"bubbles_popped", s.bubbles_popped},
+      {"bubbles_refused", s.bubbles_refused},
       {"backend", s.backend},
       {"seconds", seconds},
   };

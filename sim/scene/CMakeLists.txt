@@ -23,7 +23,7 @@ bubbles_library(bubbles_scene
     scene_sections.cpp
     spelling.cpp
     ${default_scene_cpp}
-  DEPS bubbles_core)
+  DEPS bubbles_core bubbles_sph)
 # toml++ stays private: only scene_loader.cpp includes it.
 target_link_libraries(bubbles_scene PRIVATE tomlplusplus::tomlplusplus)
 

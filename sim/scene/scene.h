@@ -9,6 +9,7 @@
 #include "sim/core/vec.h"
 #include "sim/grid/mac_grid.h"
 #include "sim/scene/shapes.h"
+#include "sim/sph/bubble_settings.h"
 
 namespace bubbles {
 
@@ -72,6 +73,16 @@ struct OutputSettings {
   bool write_vdb = true;  ///< write DIR/cache/NNNN.vdb
 };
 
+/// SPH bubbles ([bubbles] and [[emitter]]; Hong et al. 2008 §3.2-§4). Off unless the
+/// scene asks for them. The preset's fluid (densities, gravity) is filled from [physics].
+struct BubbleScene {
+  bool enabled = false;        ///< [bubbles] or [[emitter]] present (or bubbles.enabled)
+  bool escaped_air = true;     ///< escaped air particles of the particle level set become bubbles
+  float radius_min = 0.0f;     ///< default emitter radii (m); 0.3 dx unless given
+  float radius_max = 0.0f;     ///< m; 0.8 dx unless given
+  BubbleSystemSettings system; ///< everything the bubble driver takes (seed = scene seed)
+};
+
 /// A complete, validated scene.
 struct Scene {
   std::string name;           ///< from the file name or [scene] name
@@ -86,6 +97,7 @@ struct Scene {
   Vec3f gravity{0.0f, -9.81f, 0.0f};  ///< m/s^2
   SolverSettings solver;
   OutputSettings output;
+  BubbleScene bubbles;
 };
 
 }  // namespace bubbles

@@ -328,6 +328,15 @@ Scene load_scene_text(const std::string& text, const std::string& file_label, co
         solver.fail("volume_correction", "volume_correction = true with an open wall: water may leave the domain",
                     "false unless every [domain.walls] face is closed or no-slip");
   }
+  {
+    // [[emitter]] turns bubbles on unless [bubbles] enabled says otherwise.
+    const CheckedTable& bt = checked["bubbles"].front();
+    BubbleScene& b = scene.bubbles;
+    if (!bt.present("enabled") && !b.system.emitters.empty()) b.enabled = true;
+    if (b.enabled && b.escaped_air && bt.present("escaped_air") && !scene.solver.particle_level_set)
+      bt.fail("escaped_air", "escaped_air = true needs the particle level set, but [solver] particle_level_set = false",
+              "false when particle_level_set = false");
+  }
   const bool machine = options.memory_budget_bytes == 0;
   check_memory(checked["domain"].front(), scene, machine ? default_memory_budget_bytes() : options.memory_budget_bytes,
                machine);

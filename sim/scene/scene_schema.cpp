@@ -274,6 +274,108 @@ std::vector<SectionSpec> build_schema() {
   s.push_back({"obstacle", true, false, false,
                "Static solids, voxelised at cell centres (no flow through them). Each must overlap the domain.",
                shape_keys("obstacle"), &apply_obstacle_section});
+
+  // [bubbles]: defaults from the driver's own settings, so the reference cannot drift.
+  const BubbleSystemSettings bs{};
+  const BubblePreset& pr = bs.preset;
+  const SphForceParams& sp = bs.sph;
+  s.push_back({"bubbles", false, false, false,
+               "SPH bubbles too small for the grid (Hong et al. 2008, sections 3.2-4), coupled both ways to "
+               "the water: drag (eq. 5) and lift (eq. 6) act on the bubbles and their reactions on the grid, "
+               "once per grid step. Writing this table (or any [[emitter]]) turns bubbles on. Each force "
+               "has its own switch and coefficient. The defaults are the physical preset of docs/bubbles.md "
+               "(tap water: rise speeds within 10 % of measured ones for 1-10 mm bubbles). Water and air "
+               "densities and gravity come from [physics].",
+               {key_bool("enabled", true,
+                         "Bubbles on or off (default: on when [bubbles] or [[emitter]] is written, else off)."),
+                key_int("max_bubbles", Presence::Defaulted, int64_t(bs.max_bubbles), between(1, 100000000),
+                        "Cap on live bubbles. Once reached, new bubbles (emitters, escaped air) are refused "
+                        "and counted in stats.jsonl (bubbles_refused); existing ones are never culled."),
+                key_float("radius_min", "m", Presence::Conditional, 0.0, above_upto(0.0, 1e4),
+                          "Smallest emitted radius; default 0.3 dx (paper section 5). Emitters without radii "
+                          "use radius_min and radius_max; allowed 0.01 dx to 2 dx."),
+                key_float("radius_max", "m", Presence::Conditional, 0.0, above_upto(0.0, 1e4),
+                          "Largest emitted radius; default 0.8 dx; >= radius_min, <= 2 dx."),
+                key_bool("escaped_air", true,
+                         "Air particles of the particle level set that escape into the water become bubbles "
+                         "of their own radius (paper section 3). Needs [solver] particle_level_set."),
+                key_float("cfl", "", Presence::Defaulted, from_float(bs.cfl), above_upto(0, 10),
+                          "A substep moves no bubble more than cfl times the smallest radius."),
+                key_int("min_substeps", Presence::Defaulted, bs.min_substeps, between(1, 10000),
+                        "At least this many SPH substeps per grid step."),
+                key_int("max_substeps", Presence::Defaulted, bs.max_substeps, between(1, 10000),
+                        "At most this many SPH substeps per grid step (>= min_substeps); the substep grows "
+                        "to fit when the CFL would need more."),
+                key_choice("water", Presence::Defaulted, {"contaminated", "clean"},
+                           pr.water == WaterKind::kClean ? "clean" : "contaminated",
+                           "Drag law of Tomiyama et al. 1998: \"contaminated\" (tap water, rigid bubble "
+                           "surface) or \"clean\" (pure water, mobile surface)."),
+                key_float("water_viscosity", "Pa s", Presence::Defaulted, pr.fluid.mu_w, above_upto(0, 1e4),
+                          "Water viscosity in the drag law's Reynolds number (independent of the grid's "
+                          "[physics] viscosity, which may stay 0)."),
+                key_float("surface_tension", "N/m", Presence::Defaulted, pr.fluid.sigma, above_upto(0, 100),
+                          "Surface tension in the drag law's Eotvos number."),
+                key_choice("drag", Presence::Defaulted, {"tomiyama", "constant", "off"}, "tomiyama",
+                           "Drag, eq. (5): k_drag from Tomiyama's C_D (k = C_D rho_w pi / 2), a constant "
+                           "drag_k, or off."),
+                key_float("drag_k", "kg/m^3", Presence::Defaulted, from_float(pr.drag_k), between(0, 1e9),
+                          "k_drag of eq. (5) when drag = \"constant\"."),
+                key_bool("lift", pr.lift_on, "Lift, eq. (6), on or off."),
+                key_float("lift_coefficient", "", Presence::Defaulted, from_float(pr.lift_cl), between(0, 100),
+                          "C_L of eq. (6): k_lift = C_L rho_w (0.5: Auton 1987)."),
+                key_float("added_mass", "", Presence::Defaulted, from_float(pr.added_mass_cm), between(0, 100),
+                          "Added-mass coefficient C_m: bubble inertia (rho_air + C_m rho_water) V."),
+                key_choice("buoyancy", Presence::Defaulted, {"volume", "terminal", "off"}, "volume",
+                           "Buoyancy (section 4.4): proportional to volume, driven towards a terminal rise "
+                           "speed (the paper's alternative), or off."),
+                key_choice("terminal_model", Presence::Defaulted, {"drag-law", "linear"}, "drag-law",
+                           "buoyancy = \"terminal\": U_t from the drag law's steady rise, or U_t = "
+                           "terminal_slope * r."),
+                key_float("terminal_slope", "1/s", Presence::Defaulted, from_float(pr.terminal_slope),
+                          above_upto(0, 1e6), "U_t / r for terminal_model = \"linear\"."),
+                key_float("terminal_rate", "1/s", Presence::Defaulted, from_float(pr.terminal_rate),
+                          above_upto(0, 1e6), "Relaxation rate towards U_t for buoyancy = \"terminal\"."),
+                key_bool("disturbance", pr.disturbance_on,
+                         "Random disturbance of lone bubbles (section 4.3), seeded from [scene] seed."),
+                key_float("disturbance_accel", "m/s^2", Presence::Defaulted, from_float(pr.disturbance_accel),
+                          between(0, 1e4), "Amplitude of the disturbance per component."),
+                key_bool("pressure", sp.pressure_on, "SPH pressure between bubbles, eq. (4), on or off."),
+                key_float("pressure_k", "m^2/s^2", Presence::Defaulted, from_float(sp.pressure_k),
+                          between(0, 1e9), "k of P = k rho, eq. (4)."),
+                key_bool("cohesion", sp.cohesion_on, "Cohesive attraction, eq. (8), on or off."),
+                key_float("cohesion_k", "N m^6/kg", Presence::Defaulted, from_float(sp.cohesion_k),
+                          between(0, 1e9), "k_attraction of eq. (8)."),
+                key_bool("vorticity_confinement", sp.vorticity_on,
+                         "SPH vorticity confinement, eq. (7), on or off (the meandering paths of the paper)."),
+                key_float("vorticity_epsilon", "N m^3/kg", Presence::Defaulted, from_float(sp.vorticity_eps),
+                          between(0, 1e9), "epsilon of eq. (7)."),
+                key_float("support_scale", "", Presence::Defaulted, from_float(sp.support_scale),
+                          between(1, 10), "SPH support h = support_scale * r (adaptive radius).")},
+               &apply_bubbles_section});
+
+  SectionSpec emitter{"emitter", true, false, false,
+                      "Box sources of bubbles (e.g. seeded at the bottom of calm water, Fig. 3): while start <= "
+                      "t < end, `rate` bubbles per second appear at uniform positions in [min, max) with radii "
+                      "uniform in [radius_min, radius_max). Each must overlap the domain; positions in "
+                      "obstacles are refused.",
+                      {key_vec3("min", "m", Presence::Required, {}, kPosition, "Min corner of the box."),
+                       key_vec3("max", "m", Presence::Required, {}, kPosition,
+                                "Max corner of the box, each component > min's."),
+                       key_float("rate", "1/s", Presence::Required, 0.0, between(0, 1e9), "Bubbles per second."),
+                       key_float("radius_min", "m", Presence::Conditional, 0.0, above_upto(0.0, 1e4),
+                                 "Smallest radius; default [bubbles] radius_min."),
+                       key_float("radius_max", "m", Presence::Conditional, 0.0, above_upto(0.0, 1e4),
+                                 "Largest radius; default [bubbles] radius_max."),
+                       key_vec3("velocity", "m/s", Presence::Defaulted, {}, between(-100, 100),
+                                "Initial velocity of the new bubbles.")},
+                      &apply_emitter_section};
+  emitter.keys.push_back(key_float("start", "s", Presence::Defaulted, 0.0, Range{0, kInf, false, true, false},
+                                   "Time the emitter starts."));
+  KeySpec em_end = key_float("end", "s", Presence::Defaulted, kInf, Range{0, kInf, true, false, true},
+                             "Time the emitter stops; must be > start; inf or omitted: never stops.");
+  em_end.default_doc = "inf";
+  emitter.keys.push_back(em_end);
+  s.push_back(emitter);
   return s;
 }
 

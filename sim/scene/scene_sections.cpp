@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <tuple>
 
 namespace bubbles {
 
@@ -70,6 +71,17 @@ std::string join(const std::vector<std::string>& items) {
   return t;
 }
 
+// Fails on `max` unless hi > lo on every axis; `allowed` is the range text for the error.
+void require_min_below_max(const CheckedTable& t, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                           const std::string& suffix, const std::string& allowed) {
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] > lo[a]))
+      t.fail("max",
+             std::string("max.") + kAxis[a] + " = " + num(hi[a]) + " m is not greater than min." + kAxis[a] + " = " +
+                 num(lo[a]) + " m" + suffix,
+             allowed);
+}
+
 // Reads one [[water]] / [[air]] / [[source]] / [[obstacle]] shape: the keys its kind needs, no
 // others, positive sizes, and overlapping the (already built) domain.
 Shape read_shape(const CheckedTable& t, const DomainDesc& domain) {
@@ -92,12 +104,8 @@ Shape read_shape(const CheckedTable& t, const DomainDesc& domain) {
   const Vec3f dlo = domain.min, dhi = domain.max;
   if (kind == "box") {
     const auto lo = t.vec3("min"), hi = t.vec3("max");
-    for (int a = 0; a < 3; ++a)
-      if (!(hi[a] > lo[a]))
-        t.fail("max",
-               std::string("max.") + kAxis[a] + " = " + num(hi[a]) + " m is not greater than min." + kAxis[a] +
-                   " = " + num(lo[a]) + " m (a box needs a positive size)",
-               std::string("each component > the same component of ") + t.path() + ".min");
+    require_min_below_max(t, lo, hi, " (a box needs a positive size)",
+                          "each component > the same component of " + t.path() + ".min");
     s = Shape::box(to_vec3f(lo), to_vec3f(hi));
     where_key = "min";
     bool overlap = true;
@@ -140,12 +148,7 @@ void apply_scene_section(const CheckedTable& t, Scene& scene) {
 
 void apply_domain_section(const CheckedTable& t, Scene& scene) {
   const auto lo = t.vec3("min"), hi = t.vec3("max");
-  for (int a = 0; a < 3; ++a)
-    if (!(hi[a] > lo[a]))
-      t.fail("max",
-             std::string("max.") + kAxis[a] + " = " + num(hi[a]) + " m is not greater than min." + kAxis[a] + " = " +
-                 num(lo[a]) + " m",
-             "each component > the same component of domain.min");
+  require_min_below_max(t, lo, hi, "", "each component > the same component of domain.min");
 
   const int64_t cells = t.integer("cells");
   const bool slab = t.boolean("slab");
@@ -267,6 +270,121 @@ void apply_source_section(const CheckedTable& t, Scene& scene) {
 
 void apply_obstacle_section(const CheckedTable& t, Scene& scene) {
   scene.obstacles.push_back(read_shape(t, scene.domain));
+}
+
+namespace {
+
+// Emitted radii are sub-grid bubbles: between these multiples of dx (the paper uses 0.3 to
+// 0.8, section 5; larger bubbles belong to the grid's level set).
+constexpr double kRadiusMinCells = 0.01, kRadiusMaxCells = 2.0;
+
+// Reads the radius pair (min_key, max_key) of t, falling back to (def_min, def_max) when
+// absent, and checks 0.01 dx <= r_min <= r_max <= 2 dx.
+std::pair<float, float> read_radii(const CheckedTable& t, double def_min, double def_max, double dx) {
+  const double r0 = t.present("radius_min") ? t.number("radius_min") : def_min;
+  const double r1 = t.present("radius_max") ? t.number("radius_max") : def_max;
+  const std::string range = num(kRadiusMinCells * dx) + " to " + num(kRadiusMaxCells * dx) + " m (" +
+                            num(kRadiusMinCells) + " to " + num(kRadiusMaxCells) + " dx, dx = " + num(dx) + " m)";
+  for (const char* key : {"radius_min", "radius_max"}) {
+    const double r = std::string(key) == "radius_min" ? r0 : r1;
+    if (r < kRadiusMinCells * dx * (1 - 1e-6) || r > kRadiusMaxCells * dx * (1 + 1e-6))
+      t.fail(key, std::string(key) + " = " + num(r) + " m" + (t.present(key) ? "" : " (default)") +
+                      " is outside the sub-grid bubble range",
+             range);
+  }
+  if (!(r1 >= r0))
+    t.fail(t.present("radius_max") ? "radius_max" : "radius_min",
+           "radius_max = " + num(r1) + " m is less than radius_min = " + num(r0) + " m", "radius_max >= radius_min");
+  return {float(r0), float(r1)};
+}
+
+}  // namespace
+
+void apply_bubbles_section(const CheckedTable& t, Scene& scene) {
+  BubbleScene& b = scene.bubbles;
+  bool written = false;
+  for (const KeySpec& k : t.spec().keys) written = written || t.present(k.name);
+  b.enabled = t.present("enabled") ? t.boolean("enabled") : written;
+  const double dx = scene.domain.dx;
+  std::tie(b.radius_min, b.radius_max) = read_radii(t, 0.3 * dx, 0.8 * dx, dx);
+  b.escaped_air = t.boolean("escaped_air");
+
+  BubbleSystemSettings& s = b.system;
+  s.seed = scene.seed;
+  s.max_bubbles = size_t(t.integer("max_bubbles"));
+  s.cfl = float(t.number("cfl"));
+  s.min_substeps = int(t.integer("min_substeps"));
+  s.max_substeps = int(t.integer("max_substeps"));
+  if (s.max_substeps < s.min_substeps)
+    t.fail("max_substeps",
+           "max_substeps = " + std::to_string(s.max_substeps) + " is less than min_substeps = " +
+               std::to_string(s.min_substeps),
+           ">= min_substeps (" + std::to_string(s.min_substeps) + ")");
+
+  BubblePreset& p = s.preset;
+  p = BubblePreset::physical(t.text("water") == "clean" ? WaterKind::kClean : WaterKind::kContaminated);
+  p.fluid.rho_w = scene.solver.density;
+  p.fluid.rho_a = scene.solver.air_density;
+  p.fluid.gravity = scene.gravity;
+  p.fluid.mu_w = t.number("water_viscosity");
+  p.fluid.sigma = t.number("surface_tension");
+  const std::string& drag = t.text("drag");
+  p.drag_on = drag != "off";
+  p.drag_law = drag == "constant" ? DragLaw::kConstant : DragLaw::kTomiyama;
+  p.drag_k = float(t.number("drag_k"));
+  if (drag == "constant" && !(p.drag_k > 0.0f))
+    t.fail("drag_k", "drag = \"constant\" needs drag_k > 0 (got " + num(p.drag_k) + ")", "> 0 kg/m^3");
+  p.lift_on = t.boolean("lift");
+  p.lift_cl = float(t.number("lift_coefficient"));
+  p.added_mass_cm = float(t.number("added_mass"));
+  const std::string& buoy = t.text("buoyancy");
+  p.buoyancy_on = buoy != "off";
+  p.buoyancy_mode = buoy == "terminal" ? BuoyancyMode::kTerminal : BuoyancyMode::kVolume;
+  p.terminal_model = t.text("terminal_model") == "linear" ? TerminalModel::kLinear : TerminalModel::kDragLaw;
+  p.terminal_slope = float(t.number("terminal_slope"));
+  p.terminal_rate = float(t.number("terminal_rate"));
+  p.disturbance_on = t.boolean("disturbance");
+  p.disturbance_accel = float(t.number("disturbance_accel"));
+  if (p.buoyancy_on && !(length(p.fluid.gravity) > 0.0f))
+    t.fail("buoyancy", "buoyancy = \"" + buoy + "\" needs gravity, but [physics] gravity is zero",
+           "\"off\" when gravity = [0, 0, 0]");
+  if (!(p.added_mass_cm > 0.0f) && !(p.fluid.rho_a > 0.0))
+    t.fail("added_mass", "added_mass = 0 leaves the bubbles with no inertia", "> 0");
+
+  SphForceParams& sp = s.sph;
+  sp.support_scale = float(t.number("support_scale"));
+  sp.pressure_on = t.boolean("pressure");
+  sp.pressure_k = float(t.number("pressure_k"));
+  sp.cohesion_on = t.boolean("cohesion");
+  sp.cohesion_k = float(t.number("cohesion_k"));
+  sp.vorticity_on = t.boolean("vorticity_confinement");
+  sp.vorticity_eps = float(t.number("vorticity_epsilon"));
+}
+
+void apply_emitter_section(const CheckedTable& t, Scene& scene) {
+  const auto lo = t.vec3("min"), hi = t.vec3("max");
+  require_min_below_max(t, lo, hi, "", "each component > the same component of " + t.path() + ".min");
+  const DomainDesc& d = scene.domain;
+  for (int a = 0; a < 3; ++a)
+    if (!(lo[a] < double(d.max[a]) && hi[a] > double(d.min[a])))
+      t.fail("min", "the emitter box lies entirely outside the domain",
+             "a box that overlaps the domain box " + vec_text(d.min) + " to " + vec_text(d.max) + " m");
+  BubbleEmitter e;
+  // Positions are kept inside the domain (the driver clamps them too).
+  for (int a = 0; a < 3; ++a) {
+    e.lo[a] = float(std::max(lo[a], double(d.min[a])));
+    e.hi[a] = float(std::min(hi[a], double(d.max[a])));
+  }
+  e.rate = float(t.number("rate"));
+  std::tie(e.r_min, e.r_max) = read_radii(t, scene.bubbles.radius_min, scene.bubbles.radius_max, d.dx);
+  e.velocity = to_vec3f(t.vec3("velocity"));
+  const double start = t.number("start"), end = t.number("end");
+  if (!(end > start))
+    t.fail("end", "end = " + num(end) + " s is not after start = " + num(start) + " s",
+           "> start (" + num(start) + " s), or inf");
+  e.start = float(start);
+  e.end = float(end);
+  scene.bubbles.system.emitters.push_back(e);
 }
 
 }  // namespace bubbles

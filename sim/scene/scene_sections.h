@@ -28,6 +28,13 @@ void apply_source_section(const CheckedTable& t, Scene& scene);
 /// One [[obstacle]] element: appends its shape.
 void apply_obstacle_section(const CheckedTable& t, Scene& scene);
 
+/// [bubbles]: BubbleScene (preset and SPH switches; radii default 0.3 / 0.8 dx; fluid
+/// densities and gravity from [physics], which is applied first).
+void apply_bubbles_section(const CheckedTable& t, Scene& scene);
+/// One [[emitter]] element: a BubbleEmitter (box inside the domain, radii within the
+/// [bubbles] range rules); turns bubbles on unless bubbles.enabled = false.
+void apply_emitter_section(const CheckedTable& t, Scene& scene);
+
 /// Grid resolution for a domain of `extent` (m) with `cells` along x:
 /// dx = extent.x / cells, ny = round(extent.y / dx), nz = round(extent.z / dx) (1 for a slab).
 /// No integrality check: the loader does that with a message.

@@ -1,2 +1,2 @@
 bubbles_library(bubbles_solver SOURCES simulation.cpp
-  DEPS bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_scene)
+  DEPS bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_sph bubbles_scene)

@@ -15,6 +15,7 @@
 #include "sim/levelset/particle_level_set.h"
 #include "sim/levelset/reinitialize.h"
 #include "sim/scene/memory_estimate.h"
+#include "sim/sph/bubble_system.h"
 
 namespace bubbles {
 namespace {
@@ -76,6 +77,7 @@ Simulation::Simulation(const Scene& scene)
     pls_ = std::make_unique<ParticleLevelSet>(grid_, scene_.solver.pls_particles_per_cell, scene_.seed, params);
     pls_->seed(phi_);
   }
+  if (scene_.bubbles.enabled) bubbles_ = std::make_unique<BubbleSystem>(scene_.bubbles.system);
 }
 
 Simulation::~Simulation() = default;
@@ -172,6 +174,10 @@ StepStats Simulation::step(double dt_in) {
   StepStats st;
   st.dt = dt_in;
   check_finite("velocity");
+  if (bubbles_) {
+    ScopedPhase p(phases_, "bubbles");
+    advance_bubbles(dt, st);
+  }
   {
     ScopedPhase p(phases_, "advect");
     // Eq. (1), (u·∇)u term: the divergence-free, extrapolated velocity of the last step
@@ -190,10 +196,19 @@ StepStats Simulation::step(double dt_in) {
     ScopedPhase p(phases_, "forces");
     apply_sources();
     // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step.
+    // The momentum the hook adds is summed (double) with the densities its reactions were
+    // divided by, so the coupling's momentum balance can be checked (StepStats).
+    const bool rho_per_face = bubbles_ && two_phase();
+    const double cell = double(grid_.cell_volume()), rho = scene_.solver.density;
     for (int a = 0; a < 3; ++a) {
       const float ga = scene_.gravity[a];
       Array3f& u = vel_[a];
       Array3f& ext = external_[a];
+      const Array3f* rf = rho_per_face ? &face_density_[a] : nullptr;
+      st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
+        const double e = double(ext[size_t(n)]);
+        return e == 0.0 ? 0.0 : (rf ? double((*rf)[size_t(n)]) : rho) * cell * double(dt) * e;
+      });
       parallel_for(int64_t(u.count()), [&](int64_t n) {
         u[size_t(n)] += dt * (ga + ext[size_t(n)]);
         ext[size_t(n)] = 0.0f;
@@ -267,7 +282,13 @@ StepStats Simulation::step(double dt_in) {
         // grid's resolution; left in the set they re-imprint sub-cell blobs at every
         // correction and roughen the interface (docs/design.md). They leave the set here
         // (the bubbles issue turns escaped air into SPH bubbles through the same call).
-        if (two_phase()) pls_->take_escaped(phi_, 0);
+        // With bubbles on, the air ones among them become bubbles at the next step.
+        if (two_phase()) {
+          std::vector<EscapedParticle> gone = pls_->take_escaped(phi_, 0);
+          if (bubbles_ && scene_.bubbles.escaped_air)
+            for (EscapedParticle& e : gone)
+              if (e.sign > 0) escaped_air_.push_back(e);
+        }
         pls_->reseed(phi_);
       }
     }
@@ -277,6 +298,31 @@ StepStats Simulation::step(double dt_in) {
   time_ += dt_in;
   ++steps_;
   return st;
+}
+
+void Simulation::advance_bubbles(float dt, StepStats& st) {
+  // Paper §3: escaped air particles of the particle level set inside water become
+  // bubbles with their volume. Free surface: air particles never correct the level set,
+  // so every escaped one is taken here; two-phase: those dropped at the last reseeding.
+  if (pls_ && scene_.bubbles.escaped_air) {
+    if (!two_phase()) escaped_air_ = pls_->take_escaped(phi_, +1);
+    st.bubbles_from_air = int(bubbles_->add_escaped(escaped_air_));
+  }
+  escaped_air_.clear();
+  // The bubbles move through this step in u^n and phi^n; their reactions enter this step's
+  // force phase (eq. 1 right-hand side, once per grid step, §3.3), over the same dt.
+  const MacVelocity* rho_f = nullptr;
+  if (two_phase()) {
+    const SolverSettings& sv = scene_.solver;
+    compute_face_densities(grid_, phi_, PhaseProperties{sv.density, sv.air_density, 0.0f, 0.0f}, face_density_);
+    rho_f = &face_density_;
+  }
+  const BubbleStepStats b =
+      bubbles_->advance(grid_, solids_, vel_, phi_, dt, external_, scene_.solver.density, rho_f);
+  st.bubble_substeps = b.substeps;
+  st.bubbles_emitted = int(b.emitted);
+  st.bubbles_popped = int(b.popped);
+  st.bubbles_refused = int(b.refused_cap);
 }
 
 void Simulation::check_finite(const char* field) const {
@@ -324,6 +370,11 @@ FrameStats Simulation::advance_frame() {
     fs.pressure_iterations_total += st.pressure_iterations;
     fs.pressure_residual_max = std::max(fs.pressure_residual_max, st.pressure_residual);
     fs.viscosity_iterations_max = std::max(fs.viscosity_iterations_max, st.viscosity_iterations);
+    fs.bubble_substeps_max = std::max(fs.bubble_substeps_max, st.bubble_substeps);
+    fs.bubbles_emitted += st.bubbles_emitted;
+    fs.bubbles_from_air += st.bubbles_from_air;
+    fs.bubbles_popped += st.bubbles_popped;
+    fs.bubbles_refused += st.bubbles_refused;
     speed = max_speed();
     if (speed > kExplodedSpeed) {
       std::ostringstream s;
@@ -338,6 +389,7 @@ FrameStats Simulation::advance_frame() {
   fs.water_volume = water_volume();
   fs.max_speed = speed;
   if (pls_) fs.escaped_particles = int(pls_->escaped(phi_).size());
+  if (bubbles_) fs.bubbles = int(bubbles_->particles().size());
   fs.seconds = phases_;
   fs.seconds["total"] = total.seconds();
   return fs;

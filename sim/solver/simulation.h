@@ -1,11 +1,13 @@
 #pragma once
 /// The free-surface grid solver driver: one object owns the state of a run and
 /// advances it grid step by grid step (paper §3.1; Enright et al. 2002).
+#include <array>
 #include <memory>
 #include <string>
 #include "sim/core/array3.h"
 #include "sim/core/timer.h"
 #include "sim/grid/mac_grid.h"
+#include "sim/levelset/particle_level_set.h"
 #include "sim/scene/scene.h"
 
 namespace bubbles {
@@ -13,6 +15,7 @@ namespace bubbles {
 class PressureProjection;
 class ParticleLevelSet;
 class ViscositySolver;
+class BubbleSystem;
 
 /// What one grid step did.
 struct StepStats {
@@ -20,6 +23,14 @@ struct StepStats {
   int pressure_iterations = 0;
   double pressure_residual = 0;    ///< relative residual reached
   int viscosity_iterations = 0;    ///< CG iterations of the implicit viscosity (0: off)
+  int bubble_substeps = 0;         ///< SPH substeps of the bubbles (0: bubbles off or none)
+  int bubbles_emitted = 0;         ///< new bubbles from the emitters
+  int bubbles_from_air = 0;        ///< new bubbles from escaped air particles
+  int bubbles_popped = 0;          ///< bubbles removed at the free surface
+  int bubbles_refused = 0;         ///< new bubbles refused by the cap
+  /// Momentum (N s, per axis) the force phase added to the water through
+  /// external_acceleration(): sum over faces of rho_f dx^3 dt a_f (bubble reactions).
+  std::array<double, 3> external_impulse{};
 };
 
 /// What one frame did (one line of stats.jsonl).
@@ -35,6 +46,9 @@ struct FrameStats {
   double pressure_residual_max = 0;
   int viscosity_iterations_max = 0;  ///< 0 when the viscosity solve is off
   int escaped_particles = 0;       ///< PLS particles outside their side at frame end
+  int bubbles = 0;                 ///< live SPH bubbles at frame end
+  int bubble_substeps_max = 0;     ///< most SPH substeps in one grid step of the frame
+  int bubbles_emitted = 0, bubbles_from_air = 0, bubbles_popped = 0, bubbles_refused = 0;  ///< frame totals
   std::string backend = "cpu";
   PhaseTimes seconds;              ///< wall seconds per phase
 };
@@ -51,7 +65,8 @@ class Simulation {
   /// Step size (s) for the current velocity: CFL, plus the capillary limit when surface
   /// tension is on, capped by scene max_dt.
   double stable_dt() const;
-  /// Advances one grid step of size dt (s): velocity advection -> sources and forces ->
+  /// Advances one grid step of size dt (s): bubbles (when on; their reactions enter this
+  /// step's forces) -> velocity advection -> sources and forces ->
   /// projection -> extrapolation -> level set advection + PLS correction ->
   /// reinitialisation (docs/design.md says why advection precedes the forces).
   StepStats step(double dt);
@@ -73,6 +88,9 @@ class Simulation {
   /// External-force hook: face-centred accelerations (m/s^2) added to the velocity once
   /// in the next step's force phase, then cleared (the bubbles' reactions go here).
   MacVelocity& external_acceleration() { return external_; }
+  /// SPH bubbles (Hong et al. 2008 §3.2-§4), or nullptr when the scene has none.
+  const BubbleSystem* bubbles() const { return bubbles_.get(); }
+  BubbleSystem* bubbles() { return bubbles_.get(); }
   /// Particle level set, or nullptr when the scene turns it off.
   const ParticleLevelSet* particles() const { return pls_.get(); }
   ParticleLevelSet* particles() { return pls_.get(); }
@@ -97,6 +115,9 @@ class Simulation {
   void advect_two_phase_velocity(float dt);
   /// Fills each active source region with water moving at the source velocity.
   void apply_sources();
+  /// The bubble phase of step(): escaped air -> bubbles, then one BubbleSystem::advance
+  /// whose reactions go into external_ for this step's force phase.
+  void advance_bubbles(float dt, StepStats& st);
   /// stable_dt() for a known max speed (m/s).
   double stable_dt_for(double speed) const;
   void check_finite(const char* field) const;
@@ -110,12 +131,14 @@ class Simulation {
   MacVelocity vel_, vel_tmp_, vel_scratch_, external_;
   std::array<Array3u8, 3> face_valid_;
   std::unique_ptr<PressureProjection> projection_;
+  std::unique_ptr<BubbleSystem> bubbles_;
   std::unique_ptr<ParticleLevelSet> pls_;
   std::unique_ptr<ViscositySolver> viscosity_;   // nullptr when the viscosity solve is off
   MacVelocity face_density_;                     // kg/m^3, for the viscosity solve
   MacVelocity side_vel_, side_out_;              // two-phase advection: one phase's field
   std::array<Array3u8, 3> side_mask_, face_liquid_;
   Array3f cell_mu_;                              // Pa s, for the viscosity solve
+  std::vector<EscapedParticle> escaped_air_;     // air particles to turn into bubbles next step
   PhaseTimes phases_;
   double initial_volume_ = 0;   // m^3, the target of volume_correction
   double time_ = 0;

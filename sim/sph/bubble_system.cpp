@@ -77,6 +77,7 @@ BubbleSystem::BubbleSystem(BubbleSystemSettings settings) : s_(std::move(setting
     const BubbleEmitter& em = s_.emitters[e];
     if (!(em.rate >= 0.0f)) throw InputError("", 0, "bubbles.emitter.rate", "must be >= 0");
     if (!(em.r_min > 0.0f) || !(em.r_max >= em.r_min)) throw InputError("", 0, "bubbles.emitter.radius", "need 0 < r_min <= r_max");
+    if (!(em.end > em.start)) throw InputError("", 0, "bubbles.emitter.end", "must be > start");
     // One independent stream per emitter, keyed by (seed, emitter index).
     emitter_rng_.emplace_back(s_.seed, uint64_t(e) + 1);
   }
@@ -128,7 +129,9 @@ void BubbleSystem::remove_flagged(size_t* counter) {
 void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st) {
   for (size_t e = 0; e < s_.emitters.size(); ++e) {
     const BubbleEmitter& em = s_.emitters[e];
-    emitter_carry_[e] += double(em.rate) * double(dt);
+    // The part of [time_, time_ + dt) inside the emitter's window [start, end).
+    const double on = std::max(0.0, std::min(time_ + double(dt), double(em.end)) - std::max(time_, double(em.start)));
+    emitter_carry_[e] += double(em.rate) * on;
     const double whole = std::floor(emitter_carry_[e]);
     emitter_carry_[e] -= whole;
     Pcg32& rng = emitter_rng_[e];
@@ -155,7 +158,8 @@ void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt,
 }
 
 BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u,
-                                      const Array3f& phi, float dt_grid, MacVelocity& external_accel, float rho_water) {
+                                      const Array3f& phi, float dt_grid, MacVelocity& external_accel, float rho_water,
+                                      const MacVelocity* face_density) {
   BUBBLES_CHECK(dt_grid > 0.0f);
   BUBBLES_CHECK(rho_water > 0.0f);
   BUBBLES_CHECK(phi.count() == 0 || phi.size() == g.res);
@@ -202,9 +206,15 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     st.dt_sub_min = std::min(st.dt_sub_min, float(dt));
   }
 
-  acc_.apply_to(external_accel, dt_grid, rho_water);  // once per grid step (§3.3)
-  for (int a = 0; a < 3; ++a) st.impulse_to_grid[size_t(a)] = acc_.particle_impulse()[size_t(a)] - acc_.dropped_impulse()[size_t(a)];
+  // Once per grid step (§3.3).
+  std::array<double, 3> unapplied{};
+  if (face_density) unapplied = acc_.apply_to(external_accel, dt_grid, *face_density);
+  else acc_.apply_to(external_accel, dt_grid, rho_water);
+  for (int a = 0; a < 3; ++a)
+    st.impulse_to_grid[size_t(a)] =
+        acc_.particle_impulse()[size_t(a)] - acc_.dropped_impulse()[size_t(a)] - unapplied[size_t(a)];
   st.bubbles = p_.size();
+  time_ += double(dt_grid);
   return st;
 }
 

@@ -55,6 +55,7 @@
 /// Units SI (m, s, kg, N); positions world m; bubble index n in [0, particles().size()).
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 #include "sim/core/array3.h"
@@ -64,32 +65,12 @@
 #include "sim/levelset/particle_level_set.h"
 #include "sim/sph/bubble_forces.h"
 #include "sim/sph/bubble_particles.h"
+#include "sim/sph/bubble_settings.h"
 #include "sim/sph/grid_transfer.h"
 #include "sim/sph/neighbor_grid.h"
 #include "sim/sph/sph_forces.h"
 
 namespace bubbles {
-
-/// A box source of bubbles (e.g. seeded at the bottom of calm water, Fig. 3).
-struct BubbleEmitter {
-  Vec3f lo{}, hi{};        ///< box corners (world m); positions are uniform in [lo, hi)
-  float rate = 0.0f;       ///< bubbles per second; fractional counts carry over between steps
-  float r_min = 0.0f;      ///< smallest radius (m)
-  float r_max = 0.0f;      ///< largest radius (m); radii are uniform in r on [r_min, r_max)
-  Vec3f velocity{};        ///< initial velocity (m/s)
-};
-
-/// Everything the bubble driver needs; the physics lives in sph and preset.
-struct BubbleSystemSettings {
-  SphForceParams sph;                                 ///< pair terms, eqs. (3), (4), (7), (8)
-  BubblePreset preset = BubblePreset::physical();     ///< coupling terms + fluid (gravity)
-  float cfl = 0.5f;          ///< a bubble moves at most cfl * (smallest radius) per substep
-  int max_substeps = 64;     ///< hard cap on substeps per grid step (dt_sub grows to fit)
-  int min_substeps = 1;      ///< at least this many substeps per grid step (dt_sub <= dt_grid/min)
-  size_t max_bubbles = 100000;  ///< cap on live bubbles; new ones are refused beyond it
-  uint64_t seed = 1;         ///< scene seed: emitters and disturbance
-  std::vector<BubbleEmitter> emitters;
-};
 
 /// What one advance() did.
 struct BubbleStepStats {
@@ -125,9 +106,11 @@ class BubbleSystem {
   /// MAC faces of g) with water level set phi (cells of g, negative in water; an empty
   /// array means water everywhere, nothing pops), inside the walls/obstacles of solid.
   /// ADDS the accumulated reactions (drag, lift, popping) to external_accel (m/s^2, MAC
-  /// faces, sized for g) once, as J_f / (rho_water dx^3 dt_grid). u is not modified.
+  /// faces, sized for g) once, as J_f / (rho_f dx^3 dt_grid), rho_f = rho_water, or the
+  /// per-face density of face_density when given (two-phase grid). u is not modified.
   BubbleStepStats advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
-                          float dt_grid, MacVelocity& external_accel, float rho_water);
+                          float dt_grid, MacVelocity& external_accel, float rho_water,
+                          const MacVelocity* face_density = nullptr);
 
   /// The bubbles (SoA). Forces hold the last substep's non-drag forces.
   const BubbleParticles& particles() const { return p_; }
@@ -143,6 +126,8 @@ class BubbleSystem {
   size_t refused_total() const { return refused_total_; }
   /// The settings.
   const BubbleSystemSettings& settings() const { return s_; }
+  /// Simulated time (s): the sum of the dt_grid of every advance() (emitter windows).
+  double time() const { return time_; }
 
  private:
   void emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st);
@@ -155,6 +140,7 @@ class BubbleSystem {
   std::vector<uint32_t> ids_;
   uint32_t next_id_ = 0;
   uint64_t step_ = 0;  // substep counter (disturbance key)
+  double time_ = 0.0;  // simulated time at the start of the next advance() (s)
   size_t refused_total_ = 0;
   size_t pending_refusals_ = 0;  // refusals of add_bubble/add_escaped since the last advance
   std::vector<Pcg32> emitter_rng_;

@@ -25,6 +25,12 @@ FrameStats sample_stats(int frame) {
   s.pressure_residual_max = 8.5e-6;
   s.viscosity_iterations_max = 3;
   s.escaped_particles = 12;
+  s.bubbles = 2600;
+  s.bubble_substeps_max = 4;
+  s.bubbles_emitted = 30;
+  s.bubbles_from_air = 7;
+  s.bubbles_popped = 21;
+  s.bubbles_refused = 1;
   s.backend = "cpu";
   s.seconds = {{"advect", 0.5}, {"project", 1.25}};
   return s;
@@ -44,10 +50,16 @@ TEST(StatsLog, RecordHasEveryDocumentedFieldWithItsValue) {
   EXPECT_EQ(j.at("pressure_residual_max"), 8.5e-6);
   EXPECT_EQ(j.at("viscosity_iterations_max"), 3);
   EXPECT_EQ(j.at("escaped_particles"), 12);
+  EXPECT_EQ(j.at("bubbles"), 2600);
+  EXPECT_EQ(j.at("bubble_substeps_max"), 4);
+  EXPECT_EQ(j.at("bubbles_emitted"), 30);
+  EXPECT_EQ(j.at("bubbles_from_air"), 7);
+  EXPECT_EQ(j.at("bubbles_popped"), 21);
+  EXPECT_EQ(j.at("bubbles_refused"), 1);
   EXPECT_EQ(j.at("backend"), "cpu");
   EXPECT_EQ(j.at("seconds").at("advect"), 0.5);
   EXPECT_EQ(j.at("seconds").at("project"), 1.25);
-  EXPECT_EQ(j.size(), 14u);
+  EXPECT_EQ(j.size(), 20u);
 }
 
 TEST(StatsLog, EachAppendAddsOneLineThatParsesBack) {

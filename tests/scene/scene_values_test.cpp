@@ -398,5 +398,111 @@ TEST(Spelling, EditDistanceMatchesHandCount) {
   EXPECT_EQ(closest_name("zzzzzz", {"scene", "solver"}), "");
 }
 
+// ---- [bubbles] and [[emitter]] -----------------------------------------------------
+
+const std::string kBubbleBase =
+    "[domain]\nmin = [0, 0, 0]\nmax = [1, 0.5, 0.5]\ncells = 20\n"
+    "[[water]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [1, 0.4, 0.5]\n";
+
+TEST(SceneBubbles, AbsentSectionsLeaveBubblesOff) {
+  const Scene s = load_scene_text(kBubbleBase, "t.toml");
+  EXPECT_FALSE(s.bubbles.enabled);
+}
+
+TEST(SceneBubbles, AnEmitterTurnsBubblesOnWithRadiiOfThePaper) {
+  const Scene s = load_scene_text(kBubbleBase + "[[emitter]]\nmin = [0.1, 0, 0.1]\nmax = [0.9, 0.05, 0.4]\nrate = 30\n",
+                                  "t.toml");
+  ASSERT_TRUE(s.bubbles.enabled);
+  ASSERT_EQ(s.bubbles.system.emitters.size(), 1u);
+  const BubbleEmitter& e = s.bubbles.system.emitters[0];
+  // Paper §5: radii 0.3 to 0.8 of the grid spacing (dx = 0.05 m).
+  EXPECT_FLOAT_EQ(e.r_min, 0.015f);
+  EXPECT_FLOAT_EQ(e.r_max, 0.04f);
+  EXPECT_FLOAT_EQ(e.rate, 30.0f);
+  EXPECT_FLOAT_EQ(e.hi.y, 0.05f);
+  EXPECT_TRUE(std::isinf(e.end));
+  // The physical preset with the scene's fluid.
+  const BubblePreset& p = s.bubbles.system.preset;
+  EXPECT_TRUE(p.drag_on && p.lift_on && p.buoyancy_on);
+  EXPECT_EQ(p.water, WaterKind::kContaminated);
+  EXPECT_EQ(p.fluid.rho_w, 1000.0);
+  EXPECT_FLOAT_EQ(p.fluid.gravity.y, -9.81f);
+}
+
+TEST(SceneBubbles, EnabledFalseWinsOverEmitters) {
+  const Scene s = load_scene_text(
+      kBubbleBase + "[bubbles]\nenabled = false\n[[emitter]]\nmin = [0.1, 0, 0.1]\nmax = [0.9, 0.05, 0.4]\nrate = 3\n",
+      "t.toml");
+  EXPECT_FALSE(s.bubbles.enabled);
+}
+
+TEST(SceneBubbles, EveryWrittenSwitchAndCoefficientIsReadBack) {
+  const Scene s = load_scene_text(kBubbleBase +
+                                      "[physics]\ndensity = 998\nair_density = 1.25\n"
+                                      "[bubbles]\nmax_bubbles = 321\nradius_min = 0.01\nradius_max = 0.03\n"
+                                      "escaped_air = false\ncfl = 0.25\nmin_substeps = 2\nmax_substeps = 9\n"
+                                      "water = \"clean\"\nwater_viscosity = 0.002\nsurface_tension = 0.05\n"
+                                      "drag = \"constant\"\ndrag_k = 700\nlift = false\nlift_coefficient = 0.3\n"
+                                      "added_mass = 0.6\nbuoyancy = \"terminal\"\nterminal_model = \"linear\"\n"
+                                      "terminal_slope = 120\nterminal_rate = 50\ndisturbance = true\n"
+                                      "disturbance_accel = 0.7\npressure = false\npressure_k = 3\ncohesion = true\n"
+                                      "cohesion_k = 2e-9\nvorticity_confinement = true\nvorticity_epsilon = 4e-6\n"
+                                      "support_scale = 2.5\n"
+                                      "[[emitter]]\nmin = [0.1, 0, 0.1]\nmax = [0.9, 0.05, 0.4]\nrate = 3\n"
+                                      "radius_max = 0.02\nvelocity = [0, 0.1, 0]\nstart = 0.5\nend = 2\n",
+                                  "t.toml");
+  const BubbleScene& b = s.bubbles;
+  EXPECT_TRUE(b.enabled);
+  EXPECT_FALSE(b.escaped_air);
+  EXPECT_FLOAT_EQ(b.radius_min, 0.01f);
+  EXPECT_FLOAT_EQ(b.radius_max, 0.03f);
+  const BubbleSystemSettings& st = b.system;
+  EXPECT_EQ(st.max_bubbles, 321u);
+  EXPECT_FLOAT_EQ(st.cfl, 0.25f);
+  EXPECT_EQ(st.min_substeps, 2);
+  EXPECT_EQ(st.max_substeps, 9);
+  const BubblePreset& p = st.preset;
+  EXPECT_EQ(p.water, WaterKind::kClean);
+  EXPECT_DOUBLE_EQ(p.fluid.rho_w, 998.0);
+  EXPECT_FLOAT_EQ(float(p.fluid.rho_a), 1.25f);
+  EXPECT_DOUBLE_EQ(p.fluid.mu_w, 0.002);
+  EXPECT_DOUBLE_EQ(p.fluid.sigma, 0.05);
+  EXPECT_EQ(p.drag_law, DragLaw::kConstant);
+  EXPECT_FLOAT_EQ(p.drag_k, 700.0f);
+  EXPECT_FALSE(p.lift_on);
+  EXPECT_FLOAT_EQ(p.lift_cl, 0.3f);
+  EXPECT_FLOAT_EQ(p.added_mass_cm, 0.6f);
+  EXPECT_EQ(p.buoyancy_mode, BuoyancyMode::kTerminal);
+  EXPECT_EQ(p.terminal_model, TerminalModel::kLinear);
+  EXPECT_FLOAT_EQ(p.terminal_slope, 120.0f);
+  EXPECT_FLOAT_EQ(p.terminal_rate, 50.0f);
+  EXPECT_TRUE(p.disturbance_on);
+  EXPECT_FLOAT_EQ(p.disturbance_accel, 0.7f);
+  const SphForceParams& sp = st.sph;
+  EXPECT_FALSE(sp.pressure_on);
+  EXPECT_FLOAT_EQ(sp.pressure_k, 3.0f);
+  EXPECT_TRUE(sp.cohesion_on);
+  EXPECT_FLOAT_EQ(sp.cohesion_k, 2e-9f);
+  EXPECT_TRUE(sp.vorticity_on);
+  EXPECT_FLOAT_EQ(sp.vorticity_eps, 4e-6f);
+  EXPECT_FLOAT_EQ(sp.support_scale, 2.5f);
+  ASSERT_EQ(st.emitters.size(), 1u);
+  const BubbleEmitter& e = st.emitters[0];
+  EXPECT_FLOAT_EQ(e.r_min, 0.01f);  // [bubbles] radius_min
+  EXPECT_FLOAT_EQ(e.r_max, 0.02f);  // its own
+  EXPECT_FLOAT_EQ(e.velocity.y, 0.1f);
+  EXPECT_FLOAT_EQ(e.start, 0.5f);
+  EXPECT_FLOAT_EQ(e.end, 2.0f);
+}
+
+TEST(SceneBubbles, EmitterBoxIsClippedToTheDomain) {
+  const Scene s = load_scene_text(kBubbleBase + "[[emitter]]\nmin = [-1, -1, 0.1]\nmax = [0.5, 0.05, 9]\nrate = 3\n",
+                                  "t.toml");
+  const BubbleEmitter& e = s.bubbles.system.emitters.at(0);
+  EXPECT_FLOAT_EQ(e.lo.x, 0.0f);
+  EXPECT_FLOAT_EQ(e.lo.y, 0.0f);
+  EXPECT_FLOAT_EQ(e.hi.z, 0.5f);
+}
+
 }  // namespace
 }  // namespace bubbles

@@ -1,5 +1,6 @@
 #pragma once
 /// `bubbles bench projection`: timing of one pressure projection per grid size.
+/// `bubbles bench sph`: timing of SPH bubble substeps per bubble count, phase by phase.
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -16,5 +17,21 @@ nlohmann::json run_projection_benchmark(const std::vector<Vec3i>& sizes, int rep
 /// The benchmark's JSON as text: its scalar fields as "key: value" lines, then one table
 /// row per size (res, cells, iterations, best and median seconds, GB/s, % of triad).
 std::string projection_bench_text(const nlohmann::json& result);
+
+/// Bubble counts `bench sph` measures when --counts is not given (issue 4).
+inline const char* kDefaultSphBenchCounts = "10000,100000,1000000";
+
+/// Parses "N,N,..." (positive bubble counts; InputError otherwise).
+std::vector<size_t> parse_bubble_counts(const std::string& text);
+
+/// Runs the SPH substep benchmark (sim/bench/sph_bench.h) for `counts` bubbles, `repeats`
+/// timed grid steps of `substeps` substeps each, `per_cell` bubbles per cell in the
+/// occupied box.
+nlohmann::json run_sph_benchmark(const std::vector<size_t>& counts, int repeats, int substeps, float per_cell);
+
+/// The SPH benchmark's JSON as text: scalar fields as "key: value" lines, then one row per
+/// bubble count (substep ms, ns per bubble, neighbours, the per-phase ms per substep) and
+/// the once-per-grid-step phases.
+std::string sph_bench_text(const nlohmann::json& result);
 
 }  // namespace bubbles

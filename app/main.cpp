@@ -79,6 +79,22 @@ int cli_main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   bench_projection->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
+  CLI::App* bench_sph = bench->add_subcommand("sph", "time SPH bubble substeps (neighbours, density, forces, "
+                                                     "coupling, reactions, move, pop) per bubble count");
+  std::string counts_text = kDefaultSphBenchCounts;
+  int sph_repeats = 3, sph_substeps = 10;
+  float per_cell = 1.5f;
+  bench_sph->add_option("--counts", counts_text, "bubble counts, comma-separated")->capture_default_str();
+  bench_sph->add_option("--repeats", sph_repeats, "timed grid steps per count")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_sph->add_option("--substeps", sph_substeps, "substeps per grid step")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_sph->add_option("--per-cell", per_cell, "bubbles per grid cell in the occupied box")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
+  bench_sph->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
 
   try {
     app.parse(argc, argv);
@@ -113,6 +129,13 @@ int cli_main(int argc, char** argv) {
     const nlohmann::json result = run_projection_benchmark(parse_grid_sizes(sizes_text), repeats);
     if (bench_json) std::cout << result.dump(2) << "\n";
     else std::cout << projection_bench_text(result);
+    return kExitOk;
+  }
+  if (bench_sph->parsed()) {
+    const nlohmann::json result =
+        run_sph_benchmark(parse_bubble_counts(counts_text), sph_repeats, sph_substeps, per_cell);
+    if (bench_json) std::cout << result.dump(2) << "\n";
+    else std::cout << sph_bench_text(result);
     return kExitOk;
   }
   return kExitBadInput;  // unreachable: a subcommand is required

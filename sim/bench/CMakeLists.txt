@@ -1,6 +1,8 @@
-# Benchmarks behind `bubbles bench` (the app calls run_projection_bench), plus a small
-# stand-alone runner that prints the JSON.
-bubbles_library(bubbles_bench SOURCES projection_bench.cpp
-  DEPS bubbles_pressure nlohmann_json::nlohmann_json TBB::tbb)
+# Benchmarks behind `bubbles bench` (the app calls run_projection_bench / run_sph_bench),
+# plus small stand-alone runners that print the JSON.
+bubbles_library(bubbles_bench SOURCES projection_bench.cpp sph_bench.cpp
+  DEPS bubbles_pressure bubbles_sph nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(bubbles_bench_projection projection_bench_main.cpp)
 target_link_libraries(bubbles_bench_projection PRIVATE bubbles_bench bubbles_warnings)
+add_executable(bubbles_bench_sph sph_bench_main.cpp)
+target_link_libraries(bubbles_bench_sph PRIVATE bubbles_bench bubbles_warnings)

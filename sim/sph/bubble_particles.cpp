@@ -2,6 +2,7 @@
 
 #include <array>
 #include "sim/core/error.h"
+#include "sim/core/parallel.h"
 
 namespace bubbles {
 namespace {
@@ -60,7 +61,7 @@ void BubbleParticles::reorder(std::span<const uint32_t> order) {
   std::vector<float> tmp(order.size());
   for (auto* a : arrays(*this)) {
     std::vector<float>& v = *a;
-    for (size_t n = 0; n < order.size(); ++n) tmp[n] = v[order[n]];
+    parallel_for(int64_t(order.size()), [&](int64_t n) { tmp[size_t(n)] = v[order[size_t(n)]]; });
     v.swap(tmp);
   }
 }

@@ -30,6 +30,22 @@ struct BubbleSystemSettings {
   int max_substeps = 64;     ///< hard cap on substeps per grid step (dt_sub grows to fit)
   int min_substeps = 1;      ///< at least this many substeps per grid step (dt_sub <= dt_grid/min)
   size_t max_bubbles = 100000;  ///< cap on live bubbles; new ones are refused beyond it
+  /// Cap (m/s) on a bubble's slip speed |v - u| after each substep's velocity update;
+  /// <= 0 or infinite: no cap. POLICY for runaway forces (e.g. the SPH pressure of bubbles
+  /// crammed into one cell): the velocity is scaled back onto the sphere |v - u| =
+  /// max_slip_speed and the removed momentum goes to the water with the drag/lift
+  /// reaction, so the exchange stays exact and the bubbles' kinetic energy stays below
+  /// sum 1/2 m_eff (|u|_max + max_slip_speed)^2. Default 2 m/s: air bubbles in water rise
+  /// at <= 0.35 m/s up to d ~ 2 cm and spherical caps at 0.71 sqrt(g d) (0.7 m/s at 10 cm;
+  /// Clift, Grace & Weber 1978), so the cap is ~3-6x any steady physical slip; it does
+  /// trigger for a bubble born at rest in water faster than the cap (first substep only).
+  /// BubbleStepStats::slip_capped counts it.
+  float max_slip_speed = 2.0f;
+  /// The substeps see the water's answer to the reactions already given this grid step
+  /// (reaction_feedback.h) and take drag implicitly against the water mass their own
+  /// impulse moves. Off: the water is frozen for the whole grid step (the paper's literal
+  /// scheme), which is unstable once a bubble outweighs its stencil's water.
+  bool water_feedback = true;
   uint64_t seed = 1;         ///< scene seed: emitters and disturbance
   std::vector<BubbleEmitter> emitters;
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include "sim/core/error.h"
 #include "sim/core/parallel.h"
+#include "sim/sph/reaction_feedback.h"
 
 namespace bubbles {
 namespace {
@@ -64,6 +65,24 @@ Vec3f move_bubble(const GridDesc& g, const SolidBoundary& solid, Vec3f x, Vec3f&
   return x;
 }
 
+/// Wall-clock laps for BubbleSystem::set_phase_times: lap(name) adds the seconds since
+/// the previous lap (or construction) to (*times)[name]; nothing when times is null.
+class Laps {
+ public:
+  explicit Laps(PhaseTimes* times) : times_(times) {}
+  void lap(const char* name) {
+    if (!times_) return;
+    const double s = watch_.seconds();
+    (*times_)[name] += s - last_;
+    last_ = s;
+  }
+
+ private:
+  PhaseTimes* times_;
+  Stopwatch watch_;
+  double last_ = 0.0;
+};
+
 bool finite3(Vec3f v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
@@ -117,12 +136,19 @@ std::array<double, 3> BubbleSystem::momentum() const {
 }
 
 void BubbleSystem::remove_flagged(size_t* counter) {
+  if (std::find(flag_.begin(), flag_.end(), uint8_t(1)) == flag_.end()) return;
   const size_t removed = p_.remove_if(flag_);
   if (removed == 0) return;
   size_t w = 0;
   for (size_t n = 0; n < flag_.size(); ++n)
     if (flag_[n] == 0) ids_[w++] = ids_[n];
   ids_.resize(w);
+  if (own_impulse_.size() == flag_.size()) {
+    w = 0;
+    for (size_t n = 0; n < flag_.size(); ++n)
+      if (flag_[n] == 0) own_impulse_[w++] = own_impulse_[n];
+    own_impulse_.resize(w);
+  }
   if (counter) *counter += removed;
 }
 
@@ -157,50 +183,160 @@ void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt,
   }
 }
 
+void BubbleSystem::refresh_radius_range() {
+  const int64_t n = int64_t(p_.size());
+  // Exact float extremes (max/min are exact in double), as sph_interaction_radius scans.
+  r_max_ = float(parallel_max(n, [&](int64_t i) { return p_.radius[size_t(i)]; }));
+  r_min_ = float(-parallel_max(n, [&](int64_t i) { return -double(p_.radius[size_t(i)]); },
+                              -std::numeric_limits<double>::infinity()));
+}
+
+void BubbleSystem::build_neighbors(const GridDesc& g) {
+  // Grid over the bubbles' bounding box (not the domain: O(bubbles) cells at most, not
+  // O(domain)), on the lattice of cells of edge `cell` anchored at the domain origin;
+  // cell >= the interaction radius (3x3x3 queries), grown if the box would need more
+  // than 4M cells (queries stay exact, only slower).
+  const int64_t n = int64_t(p_.size());
+  struct Box {
+    Vec3f lo{std::numeric_limits<float>::infinity()}, hi{-std::numeric_limits<float>::infinity()};
+  };
+  const Box box = parallel_reduce(
+      n, Box{},
+      [&](int64_t i) {
+        const Vec3f x = p_.position(size_t(i));
+        return Box{x, x};
+      },
+      [](const Box& a, const Box& b) {
+        Box r;
+        for (int c = 0; c < 3; ++c) r.lo[c] = std::min(a.lo[c], b.lo[c]), r.hi[c] = std::max(a.hi[c], b.hi[c]);
+        return r;
+      });
+  box_lo_ = box.lo;
+  box_hi_ = box.hi;
+  // (Measured: cells of R/2 or R/3 scan fewer candidates but cost more rows; R is fastest.)
+  float cell = std::max(sph_interaction_radius_for(r_max_, s_.sph), 1e-6f * g.dx);
+  Vec3f lo, hi;
+  Vec3i dims;
+  for (;;) {
+    for (int a = 0; a < 3; ++a) {
+      // Snap to the lattice (clamped into the domain; positions are inside it).
+      const float l = clampv(box.lo[a], g.origin[a], g.origin[a] + g.extent()[a]);
+      lo[a] = g.origin[a] + std::floor((l - g.origin[a]) / cell) * cell;
+      hi[a] = std::max(box.hi[a], lo[a]);
+    }
+    dims = neighbor_grid_dims_for_box(lo, hi, cell);
+    for (int a = 0; a < 3; ++a) dims[a] += 1;  // the box's far face may round onto a new cell
+    if (dims.volume() <= (int64_t(1) << 22)) break;
+    cell *= 1.5f;
+  }
+  ngrid_.build(p_, lo, cell, dims);
+}
+
+void BubbleSystem::ensure_vorticity(const GridDesc& g, const MacVelocity& u) {
+  // Cells a trilinear sample in the bubbles' box reads (+1 cell of slack each side), see
+  // compute_vorticity(lo, hi); extended (with 2 more cells of room) when bubbles left it.
+  const Vec3f clo = g.to_cell_space(box_lo_), chi = g.to_cell_space(box_hi_);
+  Vec3i need_lo, need_hi;
+  for (int a = 0; a < 3; ++a) {
+    need_lo[a] = std::max(0, int(std::floor(std::max(clo[a], -1.0f))) - 1);
+    need_hi[a] = std::min(g.res[a] - 1, int(std::floor(std::min(chi[a], float(g.res[a])))) + 2);
+  }
+  bool inside = omega_valid_;
+  for (int a = 0; a < 3 && inside; ++a) inside = need_lo[a] >= omega_lo_[a] && need_hi[a] <= omega_hi_[a];
+  if (inside) return;
+  for (int a = 0; a < 3; ++a) {
+    need_lo[a] = std::max(0, need_lo[a] - 2);
+    need_hi[a] = std::min(g.res[a] - 1, need_hi[a] + 2);
+    if (omega_valid_) need_lo[a] = std::min(need_lo[a], omega_lo_[a]), need_hi[a] = std::max(need_hi[a], omega_hi_[a]);
+  }
+  compute_vorticity(g, u, omega_grid_, need_lo, need_hi);
+  omega_lo_ = need_lo;
+  omega_hi_ = need_hi;
+  omega_valid_ = true;
+}
+
+void BubbleSystem::configure_reactions(const GridDesc& g, const SolidBoundary& solid) {
+  // The accumulator caches the blocked faces; rebuild them only when the grid or the solid
+  // changed (comparing the obstacle mask is far cheaper than classifying every face).
+  const bool same = acc_configured_ && acc_grid_.res == g.res && acc_grid_.dx == g.dx && acc_grid_.origin == g.origin &&
+                    acc_walls_ == solid.walls && acc_solid_.size() == solid.solid.size() &&
+                    acc_solid_.count() == solid.solid.count() &&
+                    std::equal(acc_solid_.data(), acc_solid_.data() + acc_solid_.count(), solid.solid.data());
+  if (same) {
+    acc_.reset();
+    return;
+  }
+  acc_.configure(g, &solid);
+  acc_grid_ = g;
+  acc_walls_ = solid.walls;
+  acc_solid_ = solid.solid;
+  acc_configured_ = true;
+}
+
 BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u,
                                       const Array3f& phi, float dt_grid, MacVelocity& external_accel, float rho_water,
                                       const MacVelocity* face_density) {
   BUBBLES_CHECK(dt_grid > 0.0f);
   BUBBLES_CHECK(rho_water > 0.0f);
   BUBBLES_CHECK(phi.count() == 0 || phi.size() == g.res);
+  Laps laps(times_);
   BubbleStepStats st;
   st.refused_cap = pending_refusals_;
   pending_refusals_ = 0;
-  acc_.configure(g, &solid);  // zeroes the accumulator (once per grid step, §3.3)
+  configure_reactions(g, solid);  // zeroes the accumulator (once per grid step, §3.3)
 
   emit(g, solid, dt_grid, st);
 
   // Bubbles added from outside: clamp into the domain, drop those inside obstacles.
   flag_.assign(p_.size(), 0);
-  for (size_t n = 0; n < p_.size(); ++n) {
-    Vec3f x = p_.position(n);
-    const float m = wall_margin(g, p_.radius[n]);
+  parallel_for(int64_t(p_.size()), [&](int64_t i) {
+    const size_t k = size_t(i);
+    Vec3f x = p_.position(k);
+    const float m = wall_margin(g, p_.radius[k]);
     for (int a = 0; a < 3; ++a) x[a] = clampv(x[a], g.origin[a] + m, g.origin[a] + float(g.res[a]) * g.dx - m);
-    p_.set_position(n, x);
+    p_.set_position(k, x);
     const Vec3i c = cell_of(g, x);
-    flag_[n] = solid.cell_solid(c.x, c.y, c.z) ? 1 : 0;
-  }
+    flag_[k] = solid.cell_solid(c.x, c.y, c.z) ? 1 : 0;
+  });
   remove_flagged(&st.removed_in_solid);
-
-  const BubblePreset& pr = s_.preset;
-  if (pr.lift_on || s_.sph.vorticity_on) compute_vorticity(g, u, omega_grid_);  // once per grid step
+  refresh_radius_range();
+  // Store the bubbles cell by cell (the neighbour grid's order), once per grid step: every
+  // per-bubble pass of the substeps then streams through memory and reads nearby grid
+  // faces. ids() follow (the bubbles' identity); indices are not stable across advance().
+  if (p_.size() > 1) {
+    build_neighbors(g);
+    const std::span<const uint32_t> order = ngrid_.sorted_indices();
+    p_.reorder(order);
+    id_tmp_.resize(ids_.size());
+    parallel_for(int64_t(ids_.size()), [&](int64_t i) { id_tmp_[size_t(i)] = ids_[order[size_t(i)]]; });
+    ids_.swap(id_tmp_);
+  }
+  own_impulse_.assign(p_.size(), Vec3f{});  // each bubble's own reaction this grid step (feedback)
+  omega_valid_ = false;  // u changed: the vorticity is recomputed (once per grid step, lazily by box)
+  laps.lap("bubbles.step_setup");
 
   double remaining = double(dt_grid);
   st.dt_sub_min = dt_grid;
   while (remaining > 0.0 && st.substeps < s_.max_substeps && !p_.empty()) {
+    laps = Laps(times_);
+    // Neighbour grid at the substep's start positions; its cell order also orders the
+    // grid reads below (identical results, better locality).
+    build_neighbors(g);
+    laps.lap("bubbles.sub_neighbors");
     // CFL: the fastest bubble (own speed or the water's) moves at most cfl * r_min.
-    interpolate_velocity(g, u, p_, u_at_);
+    interpolate_velocity(g, u, p_, u_at_, ngrid_.sorted_indices());
     const int64_t n = int64_t(p_.size());
     const double s_max = parallel_max(n, [&](int64_t i) {
       return std::max(length(p_.velocity(size_t(i))), length(u_at_[size_t(i)]));
     });
-    const double r_min = -parallel_max(n, [&](int64_t i) { return -double(p_.radius[size_t(i)]); },
-                                       -std::numeric_limits<double>::infinity());
+    const double r_min = double(r_min_);
     double dt = std::min(remaining, double(dt_grid) / s_.min_substeps);
     if (s_max > 0.0) dt = std::min(dt, double(s_.cfl) * r_min / s_max);
     dt = std::max(dt, remaining / double(s_.max_substeps - st.substeps));
     if (remaining - dt < 1e-6 * double(dt_grid)) dt = remaining;  // no sliver substeps
+    laps.lap("bubbles.sub_u_interp_cfl");
     substep(g, solid, u, phi, float(dt), st);
+    laps = Laps(times_);
     remaining -= dt;
     st.substeps += 1;
     st.dt_sub_min = std::min(st.dt_sub_min, float(dt));
@@ -214,45 +350,41 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     st.impulse_to_grid[size_t(a)] =
         acc_.particle_impulse()[size_t(a)] - acc_.dropped_impulse()[size_t(a)] - unapplied[size_t(a)];
   st.bubbles = p_.size();
+  neighbor_capped_total_ += st.neighbor_capped;
+  slip_capped_total_ += st.slip_capped;
   time_ += double(dt_grid);
+  laps.lap("bubbles.step_apply");
   return st;
 }
 
 void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
                            float dt, BubbleStepStats& st) {
-  (void)u;  // u_at_ was interpolated by the caller at the substep's start positions
   const BubblePreset& pr = s_.preset;
   const size_t n = p_.size();
   const int64_t ni = int64_t(n);
-
-  // Neighbour grid over the domain; cell >= the interaction radius (3x3x3 queries), grown
-  // if the domain would need more than 4M cells (queries stay exact, only slower).
-  float cell = std::max(sph_interaction_radius(p_, s_.sph), 1e-6f * g.dx);
-  const Vec3f lo = g.origin, hi = g.origin + g.extent();
-  Vec3i dims = neighbor_grid_dims_for_box(lo, hi, cell);
-  while (dims.volume() > (int64_t(1) << 22)) {
-    cell *= 1.5f;
-    dims = neighbor_grid_dims_for_box(lo, hi, cell);
-  }
-  ngrid_.build(p_, lo, cell, dims);
+  Laps laps(times_);
 
   const bool need_omega = pr.lift_on || s_.sph.vorticity_on;
-  if (need_omega) interpolate_vorticity(g, omega_grid_, p_, w_at_);
+  if (need_omega) {
+    ensure_vorticity(g, u);
+    interpolate_vorticity(g, omega_grid_, p_, w_at_, ngrid_.sorted_indices());
+  }
+  laps.lap("bubbles.sub_omega_interp");
 
-  // SPH density + pair forces (eqs. 3, 4, 7, 8) -> p_.f (overwrite).
-  compute_sph_forces(p_, ngrid_, s_.sph.vorticity_on ? std::span<const Vec3f>(w_at_) : std::span<const Vec3f>(),
-                     s_.sph, ForceWrite::kOverwrite);
+  // SPH density + pair forces (eqs. 3, 4, 7, 8) -> p_.f (overwrite), in the neighbour
+  // grid's slot order; the same sweep counts each bubble's neighbours for the lone test.
+  const float rad = sph_interaction_radius_for(r_max_, s_.sph);
+  others_.resize(n);
+  st.neighbor_capped += compute_sph_forces_sorted(
+      p_, ngrid_, s_.sph.vorticity_on ? std::span<const Vec3f>(w_at_) : std::span<const Vec3f>(), s_.sph,
+      ForceWrite::kOverwrite, sph_work_, rad, others_);
+  laps.lap("bubbles.sub_sph");
 
   // Lone bubbles (no other bubble within the interaction radius) get the disturbance (§4.3).
   std::span<const uint8_t> lone;
   if (pr.disturbance_on) {
-    const float rad = sph_interaction_radius(p_, s_.sph);
-    lone_.assign(n, 0);
-    parallel_for(ni, [&](int64_t i) {
-      int others = 0;
-      ngrid_.for_each_neighbor(p_.position(size_t(i)), rad, [&](uint32_t j, Vec3f, float) { others += j != uint32_t(i); });
-      lone_[size_t(i)] = others == 0 ? 1 : 0;
-    });
+    lone_.resize(n);
+    parallel_for(ni, [&](int64_t i) { lone_[size_t(i)] = others_[size_t(i)] == 0 ? 1 : 0; });
     lone = lone_;
   }
 
@@ -271,10 +403,14 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
   const Vec3f up = normalize(-pr.fluid.gravity);
   const bool terminal_drag = pr.buoyancy_on && pr.buoyancy_mode == BuoyancyMode::kTerminal && pr.drag_on;
   const float k_lift = pr.lift_k();
+  const float slip_max = s_.max_slip_speed;
+  const bool slip_cap = slip_max > 0.0f && std::isfinite(slip_max);
 
-  // Integrate: semi-implicit in drag (file comment), reaction impulse per bubble.
-  f_nw_.resize(n);
+  // Integrate: implicit in drag (file comment), reaction impulse per bubble.
+  const bool feedback_on = s_.water_feedback;
+  const float rho_w = float(pr.fluid.rho_w);
   impulse_.resize(n);
+  flag_.assign(n, 0);
   parallel_for(ni, [&](int64_t i) {
     const size_t k = size_t(i);
     const float r = p_.radius[k];
@@ -285,7 +421,26 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
       const double u_t = terminal_speed_for_radius(r, pr);
       f_nw += up * float(drag_k_for(r, u_t, pr) * double(r) * r * u_t * u_t);
     }
-    const Vec3f v = p_.velocity(k), uu = u_at_[k], v_rel = v - uu;
+    // The water as the reactions of this grid step's earlier substeps have left it
+    // (reaction_feedback.h): u sampled on the grid plus the velocity change the impulses
+    // accumulated so far will cause, and the water mass M an impulse here acts on.
+    // The bubble's OWN part of that change, J_own / M, is the self-induced disturbance:
+    // drag laws are defined against the undisturbed water, so a light bubble (m << M)
+    // must not see it (measured: seeing it all adds 2-3 % to the rise speed at 3 mm,
+    // r = 0.3 dx). A heavy one must, or the frozen water makes the exchange overshoot by
+    // m/M per grid step. It is kept with the weight lambda = min(1, m/M): the relative
+    // velocity then changes by at most the factor (1-lambda) q / (1 + lambda q) <= 0.21
+    // per grid step, q = m/M, so the exchange is stable for any mass ratio.
+    ReactionFeedback fb{Vec3f{}, Vec3f(std::numeric_limits<float>::infinity())};
+    Vec3f lambda{};
+    if (feedback_on) {
+      fb = sample_reaction_feedback(acc_, p_.position(k), rho_w);
+      for (int a = 0; a < 3; ++a) {
+        lambda[a] = std::min(1.0f, m / fb.own_mass[a]);
+        fb.du[a] -= (1.0f - lambda[a]) * own_impulse_[k][a] / fb.own_mass[a];
+      }
+    }
+    const Vec3f v = p_.velocity(k), uu = u_at_[k] + fb.du, v_rel = v - uu;
     Vec3f f = f_nw;
     if (pr.lift_on) f += lift_force(v_rel, w_at_[k], bubble_volume(r), k_lift);  // eq. (6)
     float c = 0.0f;                                                             // eq. (5), linearised
@@ -294,44 +449,73 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
       c = float(drag_k_for(r, double(sp), pr) * double(r) * r * sp);
     }
     const float h = dt / m;
-    const Vec3f vn = (v + (f + uu * c) * h) / (1.0f + h * c);
+    // Drag implicit in BOTH partners, per axis a (two-body exchange with the water mass
+    // M_a the bubble's own impulse moves):
+    //   m (v' - v) = dt f + dt c (u' - v'),   M (u' - u) = -dt c (u' - v')
+    //   => s = v' - u' = (v - u + h f) / (1 + dt c (1/m + 1/M)),   v' = v + h f - h c s.
+    // M = inf gives the one-sided v' = (v + h (f + c u)) / (1 + h c). The relative
+    // velocity never changes sign, however heavy the bubble against its water (a bubble
+    // of radius 2 dx carries 16 times its cell's water mass).
+    Vec3f vn;
+    for (int a = 0; a < 3; ++a) {
+      const float inv_mm = 1.0f / m + (feedback_on ? lambda[a] / fb.own_mass[a] : 0.0f);
+      const float slip = (v[a] - uu[a] + h * f[a]) / (1.0f + dt * c * inv_mm);
+      vn[a] = v[a] + h * f[a] - h * c * slip;
+    }
+    if (slip_cap) {
+      // Slip cap (BubbleSystemSettings::max_slip_speed): the excess momentum goes to the
+      // water through J below, so the exchange stays exact.
+      const Vec3f slip = vn - uu;
+      const float sl = length(slip);
+      if (sl > slip_max) {
+        vn = uu + slip * (slip_max / sl);
+        flag_[k] = 1;
+      }
+    }
     // Water reaction J = -(m dv - dt F_nw) (N s), double from the stored floats.
     Vec3f J;
     for (int a = 0; a < 3; ++a) J[a] = float(-(double(m) * (double(vn[a]) - double(v[a])) - double(dt) * double(f_nw[a])));
     impulse_[k] = J;
-    f_nw_[k] = f_nw;
+    if (feedback_on) own_impulse_[k] += J;
     p_.set_force(k, f_nw);
     p_.set_velocity(k, vn);
   });
+  if (slip_cap) st.slip_capped += size_t(parallel_sum(ni, [&](int64_t i) { return double(flag_[size_t(i)]); }));
+  laps.lap("bubbles.sub_coupling_integrate");
   acc_.add_impulses(p_, impulse_, 1.0f);  // at the substep's start positions (where u was sampled)
+  laps.lap("bubbles.sub_reactions");
 
-  // Move with walls and obstacles.
+  // Move with walls and obstacles; flag non-finite states.
   parallel_for(ni, [&](int64_t i) {
     const size_t k = size_t(i);
     Vec3f v = p_.velocity(k);
     const Vec3f x = move_bubble(g, solid, p_.position(k), v, p_.radius[k], dt);
     p_.set_position(k, x);
     p_.set_velocity(k, v);
+    flag_[k] = finite3(x) && finite3(v) ? 0 : 1;
   });
-
-  for (size_t k = 0; k < n; ++k)
-    if (!finite3(p_.position(k)) || !finite3(p_.velocity(k)))
-      throw NumericalError("bubbles: non-finite bubble state at substep " + std::to_string(step_));
+  if (parallel_max(ni, [&](int64_t i) { return double(flag_[size_t(i)]); }) > 0.0)
+    throw NumericalError("bubbles: non-finite bubble state at substep " + std::to_string(step_));
   ++step_;
+  laps.lap("bubbles.sub_move");
 
   // Popping (§3.3): centre in air -> removed, momentum m_eff v handed to the water.
+  struct PopLap {
+    Laps& l;
+    ~PopLap() { l.lap("bubbles.sub_pop"); }
+  } pop_lap{laps};
   if (phi.count() == 0) return;
-  flag_.assign(n, 0);
-  size_t popped = 0;
-  for (size_t k = 0; k < n; ++k) {
+  parallel_for(ni, [&](int64_t i) {
+    const size_t k = size_t(i);
     const bool pop = sample_cell(g, phi, p_.position(k)) > 0.0f;
     flag_[k] = pop ? 1 : 0;
     impulse_[k] = pop ? p_.velocity(k) * effective_mass(p_.radius[k], pr) : Vec3f{};
-    popped += pop ? 1 : 0;
-  }
+  });
+  const size_t popped = size_t(parallel_sum(ni, [&](int64_t i) { return double(flag_[size_t(i)]); }));
   if (popped == 0) return;
   acc_.add_impulses(p_, impulse_, 1.0f);
   remove_flagged(&st.popped);
+  refresh_radius_range();
 }
 
 }  // namespace bubbles

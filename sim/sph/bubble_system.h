@@ -6,22 +6,44 @@
 ///
 /// Per advance() (one grid step dt_grid):
 ///   1. emit (emitters), drop bubbles sitting in obstacle cells, clamp them into the domain;
-///   2. omega = curl u on the grid, once (the grid does not change during the substeps);
+///   2. omega = curl u on the grid, once per grid step (the grid does not change during the
+///      substeps), evaluated lazily only in the cells the bubbles' box reads (extended if
+///      they leave it): the same values as the whole-grid curl where they are sampled;
 ///   3. substeps until dt_grid is covered, each
 ///        dt_sub = min(remaining, dt_grid / min_substeps, cfl * r_min / s_max)
 ///      (s_max the largest |v| or |u| at a bubble at the substep's start), but never less
 ///      than remaining / (max_substeps - taken), so at most max_substeps are taken:
-///        neighbour grid -> u, omega at bubbles -> SPH density + pair forces (eqs. 3, 4,
-///        7, 8) -> buoyancy / disturbance (§4.3, §4.4) -> lift (eq. 6) -> velocity update
-///        semi-implicit in drag (eq. 5) -> reaction impulse into the ReactionAccumulator ->
-///        move, with walls and obstacles -> pop bubbles whose centre is in air (phi > 0);
+///        neighbour grid (over the bubbles' bounding box) -> u, omega at bubbles -> SPH
+///        density + pair forces (eqs. 3, 4, 7, 8; compute_sph_forces_sorted, whose
+///        neighbour count also gives the lone bubbles) -> buoyancy / disturbance (§4.3,
+///        §4.4) -> lift (eq. 6) -> velocity update semi-implicit in drag (eq. 5), slip
+///        cap -> reaction impulse into the ReactionAccumulator -> move, with walls and
+///        obstacles -> pop bubbles whose centre is in air (phi > 0);
 ///   4. accumulator.apply_to(external_accel, dt_grid, rho_water), once.
+/// Storage order: at the start of every advance() (after emission and removals) the
+/// bubbles are re-sorted cell by cell (BubbleParticles::reorder with the neighbour grid's
+/// order; ids() follow), so every per-bubble pass reads memory almost sequentially; grid
+/// reads also run in the current cell order. Results are deterministic (the order is a
+/// function of the state), not bitwise those of insertion order (sums visit neighbours
+/// in index order within a cell). r_min / r_max are cached and refreshed whenever bubbles are
+/// added or removed.
+///
+/// Crowding policy (issue 4 hard case, e.g. 100 000 bubbles started in one cell): each
+/// bubble's SPH sums use at most SphForceParams::max_neighbors neighbours (bounded cost,
+/// counted in BubbleStepStats::neighbor_capped), and its slip speed |v - u| is capped at
+/// BubbleSystemSettings::max_slip_speed after the velocity update, the removed momentum
+/// going to the water with the reaction (bounded kinetic energy, exact exchange; counted
+/// in BubbleStepStats::slip_capped). Neither triggers in the benchmark's dense plume
+/// (sim/bench/sph_bench.h); the slip cap does at the first substep of a bubble born at
+/// rest in water faster than max_slip_speed (it then starts at that slip, the drag
+/// relaxation it would go through within ~10 ms anyway).
 ///
 /// Integration (a = F / m_eff, m_eff = effective_mass(r), bubble_forces.h). Drag is
 /// linearised about the substep's old relative speed, c = k_drag(|v_rel|) r^2 |v_rel|
 /// (kg/s), and taken implicitly (the paper's sequential Euler, eq. 3 text, with the stiff
 /// term implicit):
 ///     v' = (v + dt/m (F_nw + F_lift + c u)) / (1 + dt c / m),   x' = x + v' dt,
+/// (then v' = u + (v' - u) max_slip / |v' - u| where |v' - u| > max_slip_speed),
 /// F_nw = pair + buoyancy + disturbance forces (not exchanged with the water). This is
 /// unconditionally stable in drag (v' lies between v + dt F/m and u), so the drag
 /// relaxation time m/c (~6 ms at 3 mm) does not limit dt_sub; its fixed point is exactly
@@ -60,6 +82,7 @@
 #include <vector>
 #include "sim/core/array3.h"
 #include "sim/core/rng.h"
+#include "sim/core/timer.h"
 #include "sim/core/vec.h"
 #include "sim/grid/mac_grid.h"
 #include "sim/levelset/particle_level_set.h"
@@ -83,6 +106,8 @@ struct BubbleStepStats {
   size_t refused_solid = 0;    ///< emitter bubbles refused because they fell in an obstacle
   size_t removed_in_solid = 0; ///< bubbles (added from outside) found inside an obstacle, dropped
   std::array<double, 3> impulse_to_grid{};  ///< total impulse handed to the grid (N s)
+  size_t neighbor_capped = 0;  ///< bubble-substeps whose SPH sums hit SphForceParams::max_neighbors
+  size_t slip_capped = 0;      ///< bubble-substeps whose slip speed was capped (max_slip_speed)
 };
 
 /// The SPH bubble set and its time stepping (see the file comment).
@@ -112,7 +137,9 @@ class BubbleSystem {
                           float dt_grid, MacVelocity& external_accel, float rho_water,
                           const MacVelocity* face_density = nullptr);
 
-  /// The bubbles (SoA). Forces hold the last substep's non-drag forces.
+  /// The bubbles (SoA). Forces hold the last substep's non-drag forces. advance() stores
+  /// them cell by cell (re-sorted at its start), so index n is not a stable identity
+  /// across advance() calls: use ids().
   const BubbleParticles& particles() const { return p_; }
   /// Stable id of every bubble (index n as particles()), the disturbance key.
   std::span<const uint32_t> ids() const { return ids_; }
@@ -124,16 +151,29 @@ class BubbleSystem {
   const ReactionAccumulator& reactions() const { return acc_; }
   /// Total number of bubbles ever refused by the cap.
   size_t refused_total() const { return refused_total_; }
+  /// Sum of BubbleStepStats::neighbor_capped over every advance() so far.
+  size_t neighbor_capped_total() const { return neighbor_capped_total_; }
+  /// Sum of BubbleStepStats::slip_capped over every advance() so far.
+  size_t slip_capped_total() const { return slip_capped_total_; }
   /// The settings.
   const BubbleSystemSettings& settings() const { return s_; }
   /// Simulated time (s): the sum of the dt_grid of every advance() (emitter windows).
   double time() const { return time_; }
+  /// Optional wall-clock accounting (benchmarks, never asserted on): while times is not
+  /// null, every advance() adds the seconds of each of its phases to (*times)[name],
+  /// names "bubbles.<phase>" (see bubble_system.cpp). nullptr (the default) turns it off.
+  /// Results do not depend on it.
+  void set_phase_times(PhaseTimes* times) { times_ = times; }
 
  private:
   void emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st);
   void substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi, float dt,
                BubbleStepStats& st);
   void remove_flagged(size_t* counter);  // drops bubbles with flag_ set, adds the count
+  void refresh_radius_range();           // r_min_, r_max_ from the radii (after any add/remove)
+  void build_neighbors(const GridDesc& g);  // ngrid_ over the bubbles' box; sets box_lo_/hi_
+  void ensure_vorticity(const GridDesc& g, const MacVelocity& u);  // omega_grid_ valid over box_
+  void configure_reactions(const GridDesc& g, const SolidBoundary& solid);  // acc_ for this step
 
   BubbleSystemSettings s_;
   BubbleParticles p_;
@@ -145,11 +185,24 @@ class BubbleSystem {
   size_t pending_refusals_ = 0;  // refusals of add_bubble/add_escaped since the last advance
   std::vector<Pcg32> emitter_rng_;
   std::vector<double> emitter_carry_;  // fractional bubbles owed per emitter
+  size_t neighbor_capped_total_ = 0, slip_capped_total_ = 0;
   ReactionAccumulator acc_;
+  bool acc_configured_ = false;  // acc_ holds the blocked faces of (acc_grid_, acc_walls_, acc_solid_)
+  GridDesc acc_grid_{};
+  std::array<WallType, 6> acc_walls_{};
+  Array3u8 acc_solid_;
   NeighborGrid ngrid_;
+  Vec3f box_lo_{}, box_hi_{};   // bubbles' bounding box at the last neighbour build (world m)
+  float r_min_ = 0.0f, r_max_ = 0.0f;  // smallest / largest radius (m) of the live bubbles
   std::array<Array3f, 3> omega_grid_;
+  bool omega_valid_ = false;    // omega_grid_ holds curl u of this grid step in [omega_lo_, omega_hi_]
+  Vec3i omega_lo_{}, omega_hi_{};
+  PhaseTimes* times_ = nullptr;  // not owned; see set_phase_times
+  SphSortedWork sph_work_;
   // Scratch (per bubble).
-  std::vector<Vec3f> u_at_, w_at_, f_nw_, impulse_;
+  std::vector<Vec3f> u_at_, w_at_, impulse_;
+  std::vector<Vec3f> own_impulse_;  // per bubble: its reactions (N s) so far this grid step
+  std::vector<uint32_t> others_, id_tmp_;
   std::vector<uint8_t> lone_, flag_;
 };
 

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include "sim/core/error.h"
 #include "sim/core/parallel.h"
@@ -55,6 +56,32 @@ void interpolate_velocity(const GridDesc& g, const MacVelocity& u, const BubbleP
   parallel_for(int64_t(p.size()), [&](int64_t n) { u_at[size_t(n)] = sample_velocity(g, u, p.position(size_t(n))); });
 }
 
+void interpolate_velocity(const GridDesc& g, const MacVelocity& u, const BubbleParticles& p,
+                          std::vector<Vec3f>& u_at, std::span<const uint32_t> order) {
+  BUBBLES_CHECK_EQ(order.size(), p.size());
+  u_at.resize(p.size());
+  parallel_for(int64_t(p.size()), [&](int64_t q) {
+    const uint32_t n = order[size_t(q)];
+    u_at[n] = sample_velocity(g, u, p.position(n));
+  });
+}
+
+void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array3f, 3>& omega, Vec3i lo, Vec3i hi) {
+  for (auto& c : omega)
+    if (c.size() != g.res) c.resize(g.res, 0.0f);
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo[a], 0);
+    hi[a] = std::min(hi[a], g.res[a] - 1);
+    if (hi[a] < lo[a]) return;
+  }
+  const Vec3i box = hi - lo + Vec3i{1, 1, 1};
+  parallel_for_3d(box, [&](int i, int j, int k) {
+    const int ci = i + lo.x, cj = j + lo.y, ck = k + lo.z;
+    const Vec3f w = cell_vorticity(g, u, ci, cj, ck);
+    omega[0](ci, cj, ck) = w.x, omega[1](ci, cj, ck) = w.y, omega[2](ci, cj, ck) = w.z;
+  });
+}
+
 void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array3f, 3>& omega) {
   for (auto& c : omega) c.resize(g.res, 0.0f);
   parallel_for_3d(g.res, [&](int i, int j, int k) {
@@ -72,17 +99,36 @@ void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omeg
   });
 }
 
+void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omega, const BubbleParticles& p,
+                           std::vector<Vec3f>& w_at, std::span<const uint32_t> order) {
+  BUBBLES_CHECK_EQ(order.size(), p.size());
+  w_at.resize(p.size());
+  parallel_for(int64_t(p.size()), [&](int64_t q) {
+    const uint32_t n = order[size_t(q)];
+    const Vec3f c = g.to_cell_space(p.position(n));
+    w_at[n] = {sample_cell_space(omega[0], c), sample_cell_space(omega[1], c), sample_cell_space(omega[2], c)};
+  });
+}
+
 void ReactionAccumulator::configure(const GridDesc& g, const SolidBoundary* solid) {
   grid_ = g;
   for (int a = 0; a < 3; ++a) {
     std::vector<uint8_t>& m = blocked_[size_t(a)];
     m.clear();
+    interior_blocked_[size_t(a)] = false;
     if (solid == nullptr) continue;
     const Vec3i fr = g.face_res(a);
     m.assign(size_t(fr.volume()), 0);
     parallel_for_3d(fr, [&](int i, int j, int k) {
       m[size_t(i) + size_t(fr.x) * (size_t(j) + size_t(fr.y) * size_t(k))] = solid->face_blocked(g, a, i, j, k) ? 1 : 0;
     });
+    // Any blocked face off the two walls normal to a (obstacles)? If not, a stencil whose
+    // axis-a indices avoid the walls has no blocked face (the scatter's fast path).
+    interior_blocked_[size_t(a)] = parallel_max(int64_t(m.size()), [&](int64_t f) {
+      const size_t fi = size_t(f);
+      const int ia = int(a == 0 ? fi % size_t(fr.x) : (a == 1 ? (fi / size_t(fr.x)) % size_t(fr.y) : fi / (size_t(fr.x) * size_t(fr.y))));
+      return (ia > 0 && ia < fr[a] - 1 && m[fi]) ? 1.0 : 0.0;
+    }) > 0.0;
   }
   for (int a = 0; a < 3; ++a) impulse_[size_t(a)].assign(size_t(g.face_res(a).volume()), 0.0);
   for (int b = 0; b < 3; ++b) tile_dims_[b] = std::max(1, (g.res[b] + kTile - 1) / kTile);
@@ -169,7 +215,10 @@ void ReactionAccumulator::add_impulses(std::span<const float> x, std::span<const
         w[k] = wx[k & 1] * wy[(k >> 1) & 1] * wz[k >> 2];  // == st.weight(k)
       }
       double* imp = impulse_[size_t(a)].data();
-      if (masked) {
+      const int lo_a = a == 0 ? st.i[0] : (a == 1 ? st.j[0] : st.k[0]);
+      const int hi_a = a == 0 ? st.i[1] : (a == 1 ? st.j[1] : st.k[1]);
+      const bool off_walls = !interior_blocked_[size_t(a)] && lo_a > 0 && hi_a < fr[a] - 1;
+      if (masked && !off_walls) {
         const uint8_t* blocked = blocked_[size_t(a)].data();
         double open_sum = 0.0;
         int n_open = 0;

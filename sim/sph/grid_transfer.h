@@ -87,14 +87,29 @@ Vec3f cell_vorticity(const GridDesc& g, const MacVelocity& u, int i, int j, int 
 void interpolate_velocity(const GridDesc& g, const MacVelocity& u, const BubbleParticles& p,
                           std::vector<Vec3f>& u_at);
 
+/// Same as interpolate_velocity, with the bubbles visited in the given order (a
+/// permutation of [0, p.size()), e.g. NeighborGrid::sorted_indices(), so that
+/// neighbouring bubbles read neighbouring faces). Results are identical.
+void interpolate_velocity(const GridDesc& g, const MacVelocity& u, const BubbleParticles& p,
+                          std::vector<Vec3f>& u_at, std::span<const uint32_t> order);
+
 /// Cell-centred vorticity omega = curl u (1/s) of the whole grid, see cell_vorticity().
 /// Resizes each omega[a] to g.res.
 void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array3f, 3>& omega);
+
+/// Same, but only in the cells [lo, hi] (inclusive, clamped to the grid); the other
+/// cells keep whatever they held (zero after a resize). Every cell a trilinear sample at
+/// a point p reads lies in [floor(c) , floor(c) + 1] of c = to_cell_space(p), so
+/// lo = cell of (box min) - 1, hi = cell of (box max) + 1 covers every sample in a box.
+void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array3f, 3>& omega, Vec3i lo, Vec3i hi);
 
 /// w_at[n] = trilinear sample (sample_cell, clamped) of the cell-centred vorticity omega
 /// (1/s) at bubble n, the omega_i of eq. (6). Resizes w_at to p.size().
 void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omega, const BubbleParticles& p,
                            std::vector<Vec3f>& w_at);
+/// Same, visiting the bubbles in the given order (see interpolate_velocity). Identical results.
+void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omega, const BubbleParticles& p,
+                           std::vector<Vec3f>& w_at, std::span<const uint32_t> order);
 
 // ---------------------------------------------------------------------------------------
 // Particle -> grid
@@ -168,6 +183,7 @@ class ReactionAccumulator {
  private:
   GridDesc grid_{};
   std::array<std::vector<uint8_t>, 3> blocked_;         // per face of axis a: 1 = blocked; empty: none
+  std::array<bool, 3> interior_blocked_{};              // a blocked face of axis a off its two walls
   std::array<std::vector<double>, 3> impulse_;          // per face of axis a: N s
   std::array<double, 3> particle_total_{}, dropped_total_{};
   /// Edge of a scatter tile (cells); >= 2 keeps same-colour tiles' faces disjoint.

@@ -85,9 +85,10 @@ void NeighborGrid::build(std::span<const float> x, std::span<const float> y, std
   });
 
   // 6. Positions in sorted order, so a query streams through contiguous memory.
-  sx_.resize(size_t(n));
-  sy_.resize(size_t(n));
-  sz_.resize(size_t(n));
+  // kSortedPad zero entries after the last slot let 4-wide loads read past a row's end.
+  sx_.assign(size_t(n) + kSortedPad, 0.0f);
+  sy_.assign(size_t(n) + kSortedPad, 0.0f);
+  sz_.assign(size_t(n) + kSortedPad, 0.0f);
   parallel_for(n, [&](int64_t s) {
     const uint32_t i = sorted_[size_t(s)];
     sx_[size_t(s)] = x[i];

@@ -63,6 +63,15 @@ class NeighborGrid {
   std::span<const uint32_t> sorted_indices() const { return sorted_; }
   /// Linear cell index of every particle, in particle order (particle count entries).
   std::span<const uint32_t> particle_cells() const { return cell_of_; }
+  /// Positions (world m) of the particles in sorted-slot order: slot s holds particle
+  /// sorted_indices()[s] (particle count entries each). The storage continues with
+  /// kSortedPad readable zero entries, so a vector load of up to kSortedPad floats that
+  /// starts at a valid slot stays inside the allocation.
+  std::span<const float> sorted_x() const { return {sx_.data(), sorted_.size()}; }
+  std::span<const float> sorted_y() const { return {sy_.data(), sorted_.size()}; }  ///< see sorted_x
+  std::span<const float> sorted_z() const { return {sz_.data(), sorted_.size()}; }  ///< see sorted_x
+  /// Readable padding after the sorted positions (floats), see sorted_x().
+  static constexpr size_t kSortedPad = 8;
 
   /// Lower corner of cell (0,0,0) (world m).
   Vec3f origin() const { return origin_; }

@@ -19,6 +19,7 @@
 /// bitwise identical for any thread count.
 #include <cstdint>
 #include <span>
+#include <vector>
 #include "sim/core/vec.h"
 #include "sim/sph/bubble_particles.h"
 #include "sim/sph/kernels.h"
@@ -48,6 +49,18 @@ struct SphForceParams {
   /// Pairs whose interpolated vorticity |omega| (1/s) is not above this are skipped: the
   /// normalised direction omega/|omega| of eq. (7) is meaningless there.
   float vorticity_omega_min = 1e-6f;
+
+  /// Cap on the neighbours (other particles) of one particle in compute_sph_forces_sorted:
+  /// in the deterministic visit order (NeighborGrid::for_each_neighbor), the first
+  /// max_neighbors others within the interaction radius form its neighbour list, used by
+  /// both the density and the pair forces; the rest are ignored (the self term of the
+  /// density always counts). POLICY for pathological crowding (e.g. every bubble started
+  /// in one cell, O(n^2) pairs): the cost per particle stays bounded and the density
+  /// saturates. The default (128) is ~5x the 24 neighbours of the benchmark's dense plume
+  /// (1.5 bubbles per cell, radii 0.3-0.8 dx; 32 at 2 per cell), so it does not trigger in
+  /// normal scenes; the particles it truncated are counted
+  /// (BubbleStepStats::neighbor_capped). <= 0: no cap.
+  int max_neighbors = 128;
 };
 
 /// Whether a force launcher replaces fx, fy, fz or adds to them.
@@ -150,6 +163,9 @@ inline Vec3f vorticity_pair_force(Vec3f r_vec, float m_i, float m_j, Vec3f omega
 /// NeighborGrid with a cell size >= this so queries touch only 3x3x3 cells (queries are
 /// exact for any cell size; a smaller one is only slower). 0 for an empty set.
 float sph_interaction_radius(const BubbleParticles& p, const SphForceParams& prm);
+/// The same radius from a known largest radius r_max (m): what sph_interaction_radius
+/// returns for a set whose largest radius is r_max.
+float sph_interaction_radius_for(float r_max, const SphForceParams& prm);
 
 /// Adaptive-radius density and pressure (§3.2, Adams et al. 2007):
 ///   rho_i = sum_j m_j W_poly6(|x_i - x_j|, h_i), self term j = i included, h_i =
@@ -167,9 +183,51 @@ void compute_sph_density(BubbleParticles& p, const NeighborGrid& grid, const Sph
 void compute_sph_pair_forces(BubbleParticles& p, const NeighborGrid& grid, std::span<const Vec3f> omega,
                              const SphForceParams& prm, ForceWrite mode = ForceWrite::kOverwrite);
 
-/// compute_sph_density followed by compute_sph_pair_forces (same arguments).
+/// compute_sph_density followed by compute_sph_pair_forces (same arguments). Uncapped:
+/// ignores max_neighbors (the reference for compute_sph_forces_sorted).
 void compute_sph_forces(BubbleParticles& p, const NeighborGrid& grid, std::span<const Vec3f> omega,
                         const SphForceParams& prm, ForceWrite mode = ForceWrite::kOverwrite);
+
+/// Scratch of compute_sph_forces_sorted, reused between calls (per sorted slot s).
+struct SphSortedWork {
+  std::vector<float> r, m, rho, pressure, volume;  ///< radius, mass, density, P, V = m/rho
+  std::vector<float> h, inv_h, spiky;              ///< support s r, 1/h, 45/(pi h^4)
+  std::vector<Vec3f> omega;                        ///< vorticity (1/s)
+  std::vector<uint8_t> capped;                     ///< 1: slot s's neighbour list hit max_neighbors
+  /// Slot s's neighbour slots are lists[s / kBlock][list_begin[s], list_end[s]).
+  std::vector<uint32_t> list_begin, list_end;
+  /// Per block of kBlock slots: the neighbour slots of its particles, in slot order
+  /// (storage only grows; entries past the block's last list_end are stale).
+  std::vector<std::vector<uint32_t>> lists;
+  static constexpr uint32_t kBlock = 512;  ///< slots per list block (one task each)
+  /// What a neighbour contributes to a pair term, one cache line per slot.
+  struct alignas(64) PairSlot {
+    float x, y, z, r, h, inv_h, spiky, volume, pressure, rho, m, wx, wy, wz;
+  };
+  std::vector<PairSlot> pair;  ///< per slot, filled after the density
+};
+
+/// The same density, pressure and pair forces as compute_sph_forces (same terms summed in
+/// the same order when no particle reaches prm.max_neighbors), evaluated in the grid's
+/// sorted-slot order with every per-particle input first gathered into slot order (work),
+/// so the sweeps read memory almost sequentially. One candidate scan per particle builds
+/// its neighbour list (every particle within radius, self included, in the visit order
+/// of NeighborGrid::for_each_neighbor; at most prm.max_neighbors others: the first ones
+/// in that order) and sums the density over the list entries within h_i; the pair forces
+/// then run over the lists. The lists are built per block of slots, so their layout does
+/// not depend on the schedule.
+/// Rounding: densities are bitwise those of compute_sph_density; in the pair terms the
+/// divisions of the reference kernels are hoisted or shared (1/h and 45/(pi h^4) per
+/// particle, omega_hat from the unnormalised mass-weighted sum), so forces agree with
+/// compute_sph_pair_forces to a few ulp per pair term, not bitwise.
+/// radius (m) is the pair query radius, >= sph_interaction_radius(p, prm) (a larger one
+/// adds only exact zeros); pass a cached value to skip the O(n) scan, or <= 0 to compute
+/// it. When others is not empty (size p.size()), others[n] = number of OTHER particles
+/// within radius of particle n (coincident ones included, counted up to the cap): 0 marks
+/// a lone bubble (§4.3). Returns the number of particles whose list the cap truncated.
+size_t compute_sph_forces_sorted(BubbleParticles& p, const NeighborGrid& grid, std::span<const Vec3f> omega,
+                                 const SphForceParams& prm, ForceWrite mode, SphSortedWork& work, float radius = 0.0f,
+                                 std::span<uint32_t> others = {});
 
 // ---- calibration ------------------------------------------------------------------------
 

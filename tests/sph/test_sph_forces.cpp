@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 #include "sim/core/rng.h"
 #include "sim/sph/sph_forces.h"
@@ -447,6 +448,125 @@ TEST(SphForces, ResultsAreIdenticalForOneAndDefaultThreads) {
   EXPECT_EQ(one.fx, many.fx);
   EXPECT_EQ(one.fy, many.fy);
   EXPECT_EQ(one.fz, many.fz);
+}
+
+
+// ---- compute_sph_forces_sorted (the driver's launcher) -----------------------------------
+
+// The sorted-slot launcher against the same double oracle, for cell sizes below, at and
+// above the interaction radius, 5 % of particles outside the grid box, every switch
+// combination, both write modes; densities equal the reference launcher's bitwise (same
+// terms, same order, poly6 factors hoisted with the same expressions), forces within the
+// oracle tolerance (its per-pair divisions are hoisted: a few ulp per term). others[n]
+// equals the brute-force count of other particles within the interaction radius.
+TEST(SphForcesSorted, EqualsBruteForceAndTheReferenceLauncher) {
+  const float box = 0.06f;
+  BubbleParticles p = random_cloud(1200, box, 61);
+  for (size_t i = 0; i < p.size(); i += 20) p.x[i] += 0.07f;
+  const std::vector<Vec3f> omega = random_omega(p.size(), 62);
+  const SphForceParams base = all_on();
+  const float R = sph_interaction_radius(p, base);
+  for (int mask = 0; mask < 8; ++mask) {
+    SphForceParams prm = base;
+    prm.pressure_on = mask & 1;
+    prm.cohesion_on = mask & 2;
+    prm.vorticity_on = mask & 4;
+    const Oracle o = brute_force(p, omega, prm);
+    const float Rm = sph_interaction_radius(p, prm);
+    for (float cell : {0.5f * R, R, 2.5f * R}) {
+      BubbleParticles ref = p, q = p;
+      NeighborGrid g;
+      build_grid(g, p, cell, box);
+      compute_sph_forces(ref, g, omega, prm);
+      SphSortedWork w;
+      std::vector<uint32_t> others(p.size());
+      EXPECT_EQ(compute_sph_forces_sorted(q, g, omega, prm, ForceWrite::kOverwrite, w, 0.0f, others), 0u);
+      const std::string what = "mask " + std::to_string(mask) + " cell " + std::to_string(cell / R);
+      expect_matches_oracle(q, o, what.c_str());
+      EXPECT_EQ(q.density, ref.density) << what;
+      EXPECT_EQ(q.pressure, ref.pressure) << what;
+      for (size_t i = 0; i < p.size(); i += 7) {
+        uint32_t count = 0;
+        for (size_t j = 0; j < p.size(); ++j) {
+          const Vec3f rv{p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]};
+          count += (j != i && dot(rv, rv) < Rm * Rm) ? 1u : 0u;
+        }
+        ASSERT_EQ(others[i], count) << what << " particle " << i;
+      }
+      // kAdd adds to the existing force (one float rounding of the sum).
+      BubbleParticles a = p;
+      for (size_t i = 0; i < a.size(); ++i) a.set_force(i, {1e-3f, -2e-3f, 3e-3f});
+      compute_sph_forces_sorted(a, g, omega, prm, ForceWrite::kAdd, w);
+      for (size_t i = 0; i < a.size(); i += 11) {
+        const float tol = 1e-6f * (std::fabs(q.fx[i]) + 3e-3f);
+        ASSERT_NEAR(a.fx[i], q.fx[i] + 1e-3f, tol) << what;
+        ASSERT_NEAR(a.fy[i], q.fy[i] - 2e-3f, tol) << what;
+        ASSERT_NEAR(a.fz[i], q.fz[i] + 3e-3f, tol) << what;
+      }
+    }
+  }
+}
+
+TEST(SphForcesSorted, ResultsAreIdenticalForOneAndDefaultThreads) {
+  const float box = 0.1f;
+  const BubbleParticles p = random_cloud(6000, box, 71);  // several 512-slot list blocks
+  const std::vector<Vec3f> omega = random_omega(p.size(), 72);
+  const SphForceParams prm = all_on();
+  NeighborGrid g;
+  build_grid(g, p, sph_interaction_radius(p, prm), box);
+  BubbleParticles one = p, many = p;
+  SphSortedWork w1, w2;
+  {
+    tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    compute_sph_forces_sorted(one, g, omega, prm, ForceWrite::kOverwrite, w1);
+  }
+  compute_sph_forces_sorted(many, g, omega, prm, ForceWrite::kOverwrite, w2);
+  EXPECT_EQ(one.density, many.density);
+  EXPECT_EQ(one.fx, many.fx);
+  EXPECT_EQ(one.fy, many.fy);
+  EXPECT_EQ(one.fz, many.fz);
+}
+
+// The neighbour cap: 600 particles in a 2 mm cube (each sees all 599 others) with
+// max_neighbors = 32 -> every particle is reported capped, sees exactly 32 others, and its
+// density is exactly the self term plus the first 32 others in visit order (brute force
+// over that prefix of the reference visit order); a cap above 599 changes nothing.
+TEST(SphForcesSorted, NeighborCapKeepsTheFirstNeighborsInVisitOrder) {
+  const float box = 0.002f;
+  BubbleParticles p = random_cloud(600, box, 81);
+  const std::vector<Vec3f> omega = random_omega(p.size(), 82);
+  SphForceParams prm = all_on();
+  const float R = sph_interaction_radius(p, prm);
+  NeighborGrid g;
+  build_grid(g, p, R, box);
+  prm.max_neighbors = 32;
+  BubbleParticles q = p;
+  SphSortedWork w;
+  std::vector<uint32_t> others(p.size());
+  EXPECT_EQ(compute_sph_forces_sorted(q, g, omega, prm, ForceWrite::kOverwrite, w, 0.0f, others), p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(others[i], 32u);
+    ASSERT_TRUE(std::isfinite(q.fx[i]) && std::isfinite(q.fy[i]) && std::isfinite(q.fz[i]));
+  }
+  for (size_t i = 0; i < p.size(); i += 37) {
+    const float h = prm.support_scale * p.radius[i];
+    double rho = 0.0;
+    uint32_t seen = 0;
+    bool self = false;
+    g.for_each_neighbor(p.position(i), R, [&](uint32_t j, Vec3f, float d2) {
+      if (j != i && seen == 32) return;
+      if (j == i) self = true;
+      else ++seen;
+      if (d2 < h * h) rho += double(p.mass[j]) * double(poly6_w_r2(d2, h));
+    });
+    if (!self) rho += double(p.mass[i]) * double(poly6_w_r2(0.0f, h));
+    EXPECT_NEAR(q.density[i], rho, 1e-6 * rho) << i;  // order differs only if self came late
+  }
+  prm.max_neighbors = 1000;
+  BubbleParticles full = p, ref = p;
+  EXPECT_EQ(compute_sph_forces_sorted(full, g, omega, prm, ForceWrite::kOverwrite, w), 0u);
+  compute_sph_forces(ref, g, omega, prm);
+  EXPECT_EQ(full.density, ref.density);
 }
 
 }  // namespace

@@ -1,0 +1,75 @@
+#pragma once
+/// The water's answer to the bubbles within one grid step (two-way coupling that stays
+/// stable when bubbles are heavy next to their cell's water).
+///
+/// The grid velocity is changed once per grid step (Hong et al. 2008 §3.3), but the
+/// bubbles must not take their substeps against a water velocity that ignores what they
+/// have already given it: a bubble whose added mass m_eff exceeds the water mass of its
+/// stencil (r > ~0.6 dx, or a few overlapping bubbles in a cell) drags the frozen u along
+/// for every substep, the water then receives the whole impulse at once and its
+/// relative velocity flips and grows (measured: 5.8e3 m/s in the radius-2dx hard case).
+/// So each substep samples, besides u, the velocity change the impulses accumulated so
+/// far this grid step will cause,
+///     du_a(x) = sum_f w_f(x) J_f / (rho dx^3)            (f: faces of axis a),
+/// with the same trilinear MAC weights as the velocity interpolation (J_f from the
+/// ReactionAccumulator, N s). The grid itself is still updated once. In the same pass it
+/// returns the water mass the bubble's own impulse acts on, M_a = rho dx^3 / sum_f w_f^2
+/// (its own impulse J spread and sampled back at x changes du by J sum w^2 / (rho dx^3)),
+/// which the drag-implicit integration uses as the partner of a two-body exchange.
+///
+/// Index space: one query point at a time; face arrays in MacVelocity::comp[a] layout
+/// (x fastest, sized g.face_res(a)). Units SI.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+#include "sim/core/vec.h"
+#include "sim/grid/mac_grid.h"
+#include "sim/sph/grid_transfer.h"
+
+namespace bubbles {
+
+/// What one feedback query returns.
+struct ReactionFeedback {
+  Vec3f du;         ///< velocity change (m/s) of the water at x implied by the impulses so far
+  Vec3f own_mass;   ///< M_a = rho dx^3 / sum_f w_f^2 (kg): water mass an impulse at x moves, per axis
+};
+
+/// Trilinear sample of face impulses (N s) of axis a at world point x, returned as a
+/// velocity change (m/s) for water of density rho, plus the own-impulse mass (see file).
+/// The clamping matches TrilinearStencil, so weights are those of sample_face.
+inline void sample_face_feedback(const GridDesc& g, const std::vector<double>& J, int a, Vec3f x, double inv_mass,
+                                 float& du, float& own_mass) {
+  const Vec3i n = g.face_res(a);
+  Vec3f c = g.to_cell_space(x);
+  c[a] += 0.5f;
+  float f[3];
+  int lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) {
+    f[d] = std::fmin(std::fmax(c[d], 0.0f), float(n[d] - 1));
+    lo[d] = std::min(int(f[d]), std::max(n[d] - 2, 0));
+    hi[d] = std::min(lo[d] + 1, n[d] - 1);
+    f[d] -= float(lo[d]);
+  }
+  double sum = 0, w2 = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int i = corner & 1 ? hi[0] : lo[0], j = corner & 2 ? hi[1] : lo[1], k = corner & 4 ? hi[2] : lo[2];
+    const double w = double(corner & 1 ? f[0] : 1.0f - f[0]) * double(corner & 2 ? f[1] : 1.0f - f[1]) *
+                     double(corner & 4 ? f[2] : 1.0f - f[2]);
+    sum += w * J[(size_t(k) * size_t(n.y) + size_t(j)) * size_t(n.x) + size_t(i)];
+    w2 += w * w;
+  }
+  du = float(sum * inv_mass);
+  own_mass = float(1.0 / (inv_mass * std::max(w2, 1e-12)));
+}
+
+/// The feedback of all three axes at x from the impulses accumulated so far in acc, for
+/// water of density rho (kg/m^3).
+inline ReactionFeedback sample_reaction_feedback(const ReactionAccumulator& acc, Vec3f x, float rho) {
+  const GridDesc& g = acc.grid();
+  const double inv_mass = 1.0 / (double(rho) * double(g.dx) * g.dx * g.dx);
+  ReactionFeedback r;
+  for (int a = 0; a < 3; ++a) sample_face_feedback(g, acc.face_impulse(a), a, x, inv_mass, r.du[a], r.own_mass[a]);
+  return r;
+}
+
+}  // namespace bubbles

@@ -1,5 +1,7 @@
 #pragma once
 /// Runners of the registered validation cases (one per published benchmark).
+#include <array>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include "sim/scene/scene.h"
 #include "sim/validation/validation.h"
@@ -41,5 +43,41 @@ BubbleShape2D measure_bubble_2d(const GridDesc& g, const Array3f& phi, const Mac
 
 /// Advection order on a smooth field (§9, Selle et al. 2008); options scheme, res (coarsest).
 nlohmann::json run_advection_order(const ValidateOptions& o);
+
+// ---- SPH bubbles (issue 4; bubble_cases.cpp) --------------------------------------------
+
+/// Terminal rise velocity (m/s) of an air bubble of diameter d (m) in contaminated water,
+/// Clift, Grace & Weber 1978 eqs. (7-4)-(7-6) (Grace et al. 1976 ellipsoidal-regime
+/// correlation, mu_ref = 0.0009 Pa s; valid Eo < 40, i.e. d < ~17 mm in water), with the
+/// solid-sphere (Schiller-Naumann) drag balance below H = 2 (d < ~0.55 mm). Fluid
+/// constants from f (rho_w, rho_a, mu_w, sigma, |gravity|).
+double grace_contaminated_rise_velocity(double d, const FluidProps& f);
+
+/// Published rise velocity of a bubble used by `terminal-velocity`.
+struct BubbleRiseReference {
+  double velocity = 0;  ///< m/s; NaN when no published value applies
+  const char* source = "";  ///< where it comes from
+};
+/// validation-data.md §5 table at d = 2, 3, 5 mm (clean and contaminated); elsewhere
+/// grace_contaminated_rise_velocity for contaminated water, NaN for clean water. d in m.
+BubbleRiseReference bubble_rise_reference(double d, WaterKind water, const FluidProps& f);
+
+/// Dominant frequency (Hz) of a lateral path xz[n] = (x, z) displacement (m) sampled at
+/// times t[n] (s, increasing, possibly uneven): linear resampling onto N = t.size()
+/// uniform points, mean removed, Hann window, peak of |DFT_x|^2 + |DFT_z|^2 over bins
+/// 1..N/2. NaN for fewer than 8 samples. *nyquist (if given) receives 1/(2 dt) (Hz).
+double lateral_dominant_frequency(const std::vector<double>& t, const std::vector<std::array<double, 2>>& xz,
+                                  double* nyquist);
+
+/// Single bubble rising in still water (3D free-surface tank, two-way coupled):
+/// options diameter-mm, water, radius-cells, width-cells, depth-cells, coupling, offset-cells.
+nlohmann::json run_terminal_velocity(const ValidateOptions& o);
+/// Bubble pair released side by side, SPH vorticity confinement (eq. 7) on vs off;
+/// options diameter-mm, radius-cells, vorticity-fraction, disturbance-fraction,
+/// width-cells, depth-cells, max-dt, release centred|generic, axis-angle-deg, trace.
+nlohmann::json run_zigzag(const ValidateOptions& o);
+/// Momentum of bubbles + grid exchange over N grid steps, gravity and buoyancy off;
+/// options res, steps, layout interior|walls.
+nlohmann::json run_coupling_momentum(const ValidateOptions& o);
 
 }  // namespace bubbles

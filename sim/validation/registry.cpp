@@ -19,6 +19,15 @@ const std::vector<ValidationCase>& validation_cases() {
        {"ratio", "res", "tolerance", "t-end"}, &run_still_column},
       {"advection-order", "Measured convergence order of advection on a smooth rotating field",
        {"scheme", "res"}, &run_advection_order},
+      {"terminal-velocity", "Single bubble rising in still water (two-way coupled) against Clift, Grace & Weber 1978",
+       {"diameter-mm", "water", "radius-cells", "width-cells", "depth-cells", "coupling", "offset-cells"},
+       &run_terminal_velocity},
+      {"zigzag", "Bubble pair path with SPH vorticity confinement on vs off: lateral RMS and dominant frequency",
+       {"diameter-mm", "radius-cells", "vorticity-fraction", "disturbance-fraction", "width-cells", "depth-cells",
+        "max-dt", "release", "axis-angle-deg", "trace"},
+       &run_zigzag},
+      {"coupling-momentum", "Bubble momentum + grid exchange over 100 grid steps, gravity off: relative change",
+       {"res", "steps", "layout"}, &run_coupling_momentum},
   };
   return cases;
 }

@@ -26,6 +26,8 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
       {"bubbles_from_air", s.bubbles_from_air},
       {"bubbles_popped", s.bubbles_popped},
       {"bubbles_refused", s.bubbles_refused},
+      {"bubbles_neighbor_capped", s.bubbles_neighbor_capped},
+      {"bubbles_slip_capped", s.bubbles_slip_capped},
       {"backend", s.backend},
       {"seconds", seconds},
   };

@@ -350,7 +350,20 @@ std::vector<SectionSpec> build_schema() {
                 key_float("vorticity_epsilon", "N m^3/kg", Presence::Defaulted, from_float(sp.vorticity_eps),
                           between(0, 1e9), "epsilon of eq. (7)."),
                 key_float("support_scale", "", Presence::Defaulted, from_float(sp.support_scale),
-                          between(1, 10), "SPH support h = support_scale * r (adaptive radius).")},
+                          between(1, 10), "SPH support h = support_scale * r (adaptive radius)."),
+                key_int("max_neighbors", Presence::Defaulted, sp.max_neighbors, between(1, 100000),
+                        "Cap on the neighbours one bubble interacts with (the first ones in the neighbour "
+                        "grid's fixed order); bounds the cost when bubbles are crammed together. Normal "
+                        "scenes have about 10-30; stats.jsonl counts capped bubbles (bubbles_neighbor_capped)."),
+                key_float("max_slip_speed", "m/s", Presence::Defaulted, from_float(bs.max_slip_speed),
+                          between(0, 1e4),
+                          "Cap on a bubble's speed relative to the water after each substep; the removed "
+                          "momentum goes to the water. 0 turns it off. Default 2 m/s, 3-6 times any steady "
+                          "bubble slip (stats.jsonl: bubbles_slip_capped)."),
+                key_bool("water_feedback", bs.water_feedback,
+                         "Substeps see the water's answer to the reactions already given in the grid step, "
+                         "with drag implicit in both bubble and water (stable for bubbles heavier than "
+                         "their cell's water). Off: the water is frozen through the grid step.")},
                &apply_bubbles_section});
 
   SectionSpec emitter{"emitter", true, false, false,

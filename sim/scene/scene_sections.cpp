@@ -359,6 +359,9 @@ void apply_bubbles_section(const CheckedTable& t, Scene& scene) {
   sp.cohesion_k = float(t.number("cohesion_k"));
   sp.vorticity_on = t.boolean("vorticity_confinement");
   sp.vorticity_eps = float(t.number("vorticity_epsilon"));
+  sp.max_neighbors = int(t.integer("max_neighbors"));
+  s.max_slip_speed = float(t.number("max_slip_speed"));
+  s.water_feedback = t.boolean("water_feedback");
 }
 
 void apply_emitter_section(const CheckedTable& t, Scene& scene) {

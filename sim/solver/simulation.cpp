@@ -1,5 +1,6 @@
 #include "sim/solver/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -28,6 +29,50 @@ constexpr int kReseedEvery = 20;
 /// Speed (m/s) above which a run is declared exploded; nothing in a water scene at
 /// human scale moves at 1 km/s.
 constexpr double kExplodedSpeed = 1000.0;
+
+/// Escaped air particles -> bubble seeds with the same air volume, one per grid cell: the
+/// particles of a cell (PLS seeds up to 16 per sign per cell, radii 0.1-0.5 dx) merge
+/// into one bubble at their volume-weighted centroid, radius (3 V / 4 pi)^(1/3), split
+/// into equal bubbles of at most r_max when larger. This keeps the air volume exact
+/// (paper §3: escaped particles become bubbles "with their volume") without flooding a
+/// plunging jet's cells with overlapping bubbles. Deterministic: cells in index order,
+/// particles of a cell in input order.
+std::vector<EscapedParticle> merge_escaped_per_cell(const GridDesc& g, const std::vector<EscapedParticle>& in,
+                                                    float r_max) {
+  std::vector<std::pair<int64_t, size_t>> keyed;
+  keyed.reserve(in.size());
+  for (size_t n = 0; n < in.size(); ++n) {
+    if (in[n].sign <= 0 || !(in[n].radius > 0.0f)) continue;
+    const Vec3f c = (in[n].position - g.origin) / g.dx;
+    auto axis = [&](int a) { return std::clamp(int(std::floor(c[a])), 0, g.res[a] - 1); };
+    keyed.emplace_back((int64_t(axis(2)) * g.res.y + axis(1)) * g.res.x + axis(0), n);
+  }
+  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<EscapedParticle> out;
+  const double v_max = (4.0 / 3.0) * M_PI * double(r_max) * r_max * r_max;
+  for (size_t a = 0; a < keyed.size();) {
+    size_t b = a;
+    double vol = 0, cx = 0, cy = 0, cz = 0;
+    for (; b < keyed.size() && keyed[b].first == keyed[a].first; ++b) {
+      const EscapedParticle& e = in[keyed[b].second];
+      const double v = (4.0 / 3.0) * M_PI * double(e.radius) * e.radius * e.radius;
+      vol += v;
+      cx += v * e.position.x;
+      cy += v * e.position.y;
+      cz += v * e.position.z;
+    }
+    const int pieces = std::max(1, int(std::ceil(vol / v_max - 1e-9)));
+    const float r = float(std::cbrt(3.0 * vol / pieces / (4.0 * M_PI)));
+    // Pieces sit around the centroid, spread along x by their radius (still in the cell's
+    // neighbourhood; SPH pressure separates them).
+    for (int k = 0; k < pieces; ++k) {
+      const float off = (float(k) - 0.5f * float(pieces - 1)) * r;
+      out.push_back(EscapedParticle{Vec3f(float(cx / vol) + off, float(cy / vol), float(cz / vol)), r, +1});
+    }
+    a = b;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -198,17 +243,13 @@ StepStats Simulation::step(double dt_in) {
     // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step.
     // The momentum the hook adds is summed (double) with the densities its reactions were
     // divided by, so the coupling's momentum balance can be checked (StepStats).
-    const bool rho_per_face = bubbles_ && two_phase();
-    const double cell = double(grid_.cell_volume()), rho = scene_.solver.density;
+    const double mass = double(grid_.cell_volume()) * scene_.solver.density;  // kg per face
     for (int a = 0; a < 3; ++a) {
       const float ga = scene_.gravity[a];
       Array3f& u = vel_[a];
       Array3f& ext = external_[a];
-      const Array3f* rf = rho_per_face ? &face_density_[a] : nullptr;
-      st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
-        const double e = double(ext[size_t(n)]);
-        return e == 0.0 ? 0.0 : (rf ? double((*rf)[size_t(n)]) : rho) * cell * double(dt) * e;
-      });
+      st.external_impulse[size_t(a)] =
+          parallel_sum(int64_t(u.count()), [&](int64_t n) { return mass * double(dt) * double(ext[size_t(n)]); });
       parallel_for(int64_t(u.count()), [&](int64_t n) {
         u[size_t(n)] += dt * (ga + ext[size_t(n)]);
         ext[size_t(n)] = 0.0f;
@@ -306,23 +347,37 @@ void Simulation::advance_bubbles(float dt, StepStats& st) {
   // so every escaped one is taken here; two-phase: those dropped at the last reseeding.
   if (pls_ && scene_.bubbles.escaped_air) {
     if (!two_phase()) escaped_air_ = pls_->take_escaped(phi_, +1);
-    st.bubbles_from_air = int(bubbles_->add_escaped(escaped_air_));
+    // Air particles inside an active source were not entrained: the source overwrote
+    // their air with water (apply_sources), so they are dropped, not turned into bubbles.
+    const float t = float(time_);
+    // Only air found a cell or more inside the water counts as entrained: within the
+    // first cell the particle and the level set merely disagree about where the surface
+    // is (the free-surface air velocity is extrapolated, not solved), and taking those as
+    // bubbles turns a splashing surface into a froth the water cannot carry.
+    std::erase_if(escaped_air_, [&](const EscapedParticle& e) {
+      if (!(sample_cell(grid_, phi_, e.position) < -grid_.dx)) return true;
+      for (const Source& src : scene_.sources)
+        if (t >= src.start && t < src.end + 1.0f / scene_.output.fps && src.region.sdf(e.position) < grid_.dx)
+          return true;
+      return false;
+    });
+    st.bubbles_from_air =
+        int(bubbles_->add_escaped(merge_escaped_per_cell(grid_, escaped_air_, scene_.bubbles.radius_max)));
   }
   escaped_air_.clear();
   // The bubbles move through this step in u^n and phi^n; their reactions enter this step's
   // force phase (eq. 1 right-hand side, once per grid step, §3.3), over the same dt.
-  const MacVelocity* rho_f = nullptr;
-  if (two_phase()) {
-    const SolverSettings& sv = scene_.solver;
-    compute_face_densities(grid_, phi_, PhaseProperties{sv.density, sv.air_density, 0.0f, 0.0f}, face_density_);
-    rho_f = &face_density_;
-  }
-  const BubbleStepStats b =
-      bubbles_->advance(grid_, solids_, vel_, phi_, dt, external_, scene_.solver.density, rho_f);
+  // The reactions are divided by the water density on every face, also in the two-phase
+  // model: bubbles live in water (they pop where phi > 0), and a bubble next to the
+  // interface whose stencil reaches an air face would otherwise give that face 1000 times
+  // the acceleration (measured: the ratio-1000 hard case blew up at 8e3 m/s).
+  const BubbleStepStats b = bubbles_->advance(grid_, solids_, vel_, phi_, dt, external_, scene_.solver.density);
   st.bubble_substeps = b.substeps;
   st.bubbles_emitted = int(b.emitted);
   st.bubbles_popped = int(b.popped);
   st.bubbles_refused = int(b.refused_cap);
+  st.bubbles_neighbor_capped = int(b.neighbor_capped);
+  st.bubbles_slip_capped = int(b.slip_capped);
 }
 
 void Simulation::check_finite(const char* field) const {
@@ -375,6 +430,8 @@ FrameStats Simulation::advance_frame() {
     fs.bubbles_from_air += st.bubbles_from_air;
     fs.bubbles_popped += st.bubbles_popped;
     fs.bubbles_refused += st.bubbles_refused;
+    fs.bubbles_neighbor_capped += st.bubbles_neighbor_capped;
+    fs.bubbles_slip_capped += st.bubbles_slip_capped;
     speed = max_speed();
     if (speed > kExplodedSpeed) {
       std::ostringstream s;

@@ -28,8 +28,10 @@ struct StepStats {
   int bubbles_from_air = 0;        ///< new bubbles from escaped air particles
   int bubbles_popped = 0;          ///< bubbles removed at the free surface
   int bubbles_refused = 0;         ///< new bubbles refused by the cap
+  int bubbles_neighbor_capped = 0; ///< bubble-substeps whose SPH sums hit bubbles.max_neighbors
+  int bubbles_slip_capped = 0;     ///< bubble-substeps whose slip hit bubbles.max_slip_speed
   /// Momentum (N s, per axis) the force phase added to the water through
-  /// external_acceleration(): sum over faces of rho_f dx^3 dt a_f (bubble reactions).
+  /// external_acceleration(): sum over faces of rho_water dx^3 dt a_f (bubble reactions).
   std::array<double, 3> external_impulse{};
 };
 
@@ -49,6 +51,7 @@ struct FrameStats {
   int bubbles = 0;                 ///< live SPH bubbles at frame end
   int bubble_substeps_max = 0;     ///< most SPH substeps in one grid step of the frame
   int bubbles_emitted = 0, bubbles_from_air = 0, bubbles_popped = 0, bubbles_refused = 0;  ///< frame totals
+  int bubbles_neighbor_capped = 0, bubbles_slip_capped = 0;  ///< frame totals (safety caps, 0 normally)
   std::string backend = "cpu";
   PhaseTimes seconds;              ///< wall seconds per phase
 };

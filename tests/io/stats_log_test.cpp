@@ -31,6 +31,8 @@ FrameStats sample_stats(int frame) {
   s.bubbles_from_air = 7;
   s.bubbles_popped = 21;
   s.bubbles_refused = 1;
+  s.bubbles_neighbor_capped = 2;
+  s.bubbles_slip_capped = 3;
   s.backend = "cpu";
   s.seconds = {{"advect", 0.5}, {"project", 1.25}};
   return s;
@@ -56,10 +58,12 @@ TEST(StatsLog, RecordHasEveryDocumentedFieldWithItsValue) {
   EXPECT_EQ(j.at("bubbles_from_air"), 7);
   EXPECT_EQ(j.at("bubbles_popped"), 21);
   EXPECT_EQ(j.at("bubbles_refused"), 1);
+  EXPECT_EQ(j.at("bubbles_neighbor_capped"), 2);
+  EXPECT_EQ(j.at("bubbles_slip_capped"), 3);
   EXPECT_EQ(j.at("backend"), "cpu");
   EXPECT_EQ(j.at("seconds").at("advect"), 0.5);
   EXPECT_EQ(j.at("seconds").at("project"), 1.25);
-  EXPECT_EQ(j.size(), 20u);
+  EXPECT_EQ(j.size(), 22u);
 }
 
 TEST(StatsLog, EachAppendAddsOneLineThatParsesBack) {

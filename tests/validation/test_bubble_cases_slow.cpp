@@ -17,7 +17,7 @@ TEST_P(TerminalVelocitySweep, TwoWayRiseWithinTenPercentOfClift) {
   // Issue 4 target, contaminated water, r = 0.3 dx. 10 mm is NOT in this list: measured
   // +25 % (the drag law itself is +12 % above Grace's correlation there, and the
   // self-induced water velocity adds 13 %; docs/validation.md). 7 mm passes narrowly
-  // (measured +9.94 %): a change of the coupling that moves it is worth a look.
+  // (measured +9.98 % with the water feedback): a change of the coupling that moves it is worth a look.
   const nlohmann::json j = run_terminal_velocity(ValidateOptions{{{"diameter-mm", GetParam()}}});
   EXPECT_LE(std::fabs(double(j["rel_error"])), 0.10) << j.dump();
 }

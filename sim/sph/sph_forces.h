@@ -194,15 +194,18 @@ struct SphSortedWork {
   std::vector<float> h, inv_h, spiky;              ///< support s r, 1/h, 45/(pi h^4)
   std::vector<Vec3f> omega;                        ///< vorticity (1/s)
   std::vector<uint8_t> capped;                     ///< 1: slot s's neighbour list hit max_neighbors
+  std::vector<uint32_t> others;                    ///< other particles in slot s's list (self excluded)
+  std::vector<float> xyzm;                         ///< (x, y, z, m) of slot s at 4 s .. 4 s + 3
   /// Slot s's neighbour slots are lists[s / kBlock][list_begin[s], list_end[s]).
   std::vector<uint32_t> list_begin, list_end;
   /// Per block of kBlock slots: the neighbour slots of its particles, in slot order
   /// (storage only grows; entries past the block's last list_end are stale).
   std::vector<std::vector<uint32_t>> lists;
   static constexpr uint32_t kBlock = 512;  ///< slots per list block (one task each)
-  /// What a neighbour contributes to a pair term, one cache line per slot.
+  /// What a neighbour contributes to a pair term, one cache line per slot (four 16-byte
+  /// groups, loaded as 4-wide vectors and transposed for 4 neighbours at a time; pad0/1 0).
   struct alignas(64) PairSlot {
-    float x, y, z, r, h, inv_h, spiky, volume, pressure, rho, m, wx, wy, wz;
+    float x, y, z, r, h, inv_h, spiky, volume, pressure, rho, m, wx, wy, wz, pad0, pad1;
   };
   std::vector<PairSlot> pair;  ///< per slot, filled after the density
 };
@@ -216,10 +219,16 @@ struct SphSortedWork {
 /// in that order) and sums the density over the list entries within h_i; the pair forces
 /// then run over the lists. The lists are built per block of slots, so their layout does
 /// not depend on the schedule.
-/// Rounding: densities are bitwise those of compute_sph_density; in the pair terms the
-/// divisions of the reference kernels are hoisted or shared (1/h and 45/(pi h^4) per
-/// particle, omega_hat from the unnormalised mass-weighted sum), so forces agree with
-/// compute_sph_pair_forces to a few ulp per pair term, not bitwise.
+/// Rounding: every density term m_j W is the reference's, but the terms are summed four
+/// at a time (SSE2: two double accumulators of two lanes), so densities equal those of
+/// compute_sph_density to the float rounding of a double sum (at most 1 ulp; in practice
+/// bitwise). In the pair terms the divisions of the reference kernels are hoisted or
+/// shared (1/h and 45/(pi h^4) per particle, omega_hat from the unnormalised
+/// mass-weighted sum), 1/r, 1/|W| and 1/(r_i + r_j)^3 come from SSE rsqrt/rcp estimates
+/// refined by one Newton step, four neighbours at a time: forces agree with
+/// compute_sph_pair_forces to a few ulp per pair term, not bitwise. Pairs closer than
+/// 1.1e-19 m (squared distance below the smallest normal float) count as coincident.
+/// Results are deterministic (fixed evaluation and summation order for any thread count).
 /// radius (m) is the pair query radius, >= sph_interaction_radius(p, prm) (a larger one
 /// adds only exact zeros); pass a cached value to skip the O(n) scan, or <= 0 to compute
 /// it. When others is not empty (size p.size()), others[n] = number of OTHER particles

@@ -453,12 +453,22 @@ TEST(SphForces, ResultsAreIdenticalForOneAndDefaultThreads) {
 
 // ---- compute_sph_forces_sorted (the driver's launcher) -----------------------------------
 
+// Densities of the sorted launcher against the reference launcher's: the same terms
+// (poly6 factors hoisted with the same expressions) summed in double in another fixed
+// order (four lanes), so the float results may differ by the rounding of the double sum:
+// at most 1 ulp (relative 2^-23, with margin 1.2e-7 of the value).
+void expect_within_ulp(const std::vector<float>& got, const std::vector<float>& ref, const char* what) {
+  ASSERT_EQ(got.size(), ref.size()) << what;
+  for (size_t i = 0; i < got.size(); ++i)
+    ASSERT_LE(std::fabs(got[i] - ref[i]), 1.2e-7f * std::fabs(ref[i])) << what << " particle " << i;
+}
+
 // The sorted-slot launcher against the same double oracle, for cell sizes below, at and
 // above the interaction radius, 5 % of particles outside the grid box, every switch
-// combination, both write modes; densities equal the reference launcher's bitwise (same
-// terms, same order, poly6 factors hoisted with the same expressions), forces within the
-// oracle tolerance (its per-pair divisions are hoisted: a few ulp per term). others[n]
-// equals the brute-force count of other particles within the interaction radius.
+// combination, both write modes; densities equal the reference launcher's to 1 ulp (see
+// expect_within_ulp), forces within the oracle tolerance (per-pair divisions hoisted,
+// rsqrt/rcp with a Newton step: a few ulp per term). others[n] equals the brute-force
+// count of other particles within the interaction radius.
 TEST(SphForcesSorted, EqualsBruteForceAndTheReferenceLauncher) {
   const float box = 0.06f;
   BubbleParticles p = random_cloud(1200, box, 61);
@@ -483,8 +493,8 @@ TEST(SphForcesSorted, EqualsBruteForceAndTheReferenceLauncher) {
       EXPECT_EQ(compute_sph_forces_sorted(q, g, omega, prm, ForceWrite::kOverwrite, w, 0.0f, others), 0u);
       const std::string what = "mask " + std::to_string(mask) + " cell " + std::to_string(cell / R);
       expect_matches_oracle(q, o, what.c_str());
-      EXPECT_EQ(q.density, ref.density) << what;
-      EXPECT_EQ(q.pressure, ref.pressure) << what;
+      expect_within_ulp(q.density, ref.density, what.c_str());
+      expect_within_ulp(q.pressure, ref.pressure, what.c_str());
       for (size_t i = 0; i < p.size(); i += 7) {
         uint32_t count = 0;
         for (size_t j = 0; j < p.size(); ++j) {
@@ -505,6 +515,33 @@ TEST(SphForcesSorted, EqualsBruteForceAndTheReferenceLauncher) {
       }
     }
   }
+}
+
+// The 4-wide pair and density sums: coincident particles (exact duplicates: counted as
+// neighbours, no pair force between them, finite) and lists of every length mod 4
+// (sparse cloud: 0-10 neighbours) against the brute-force oracle.
+TEST(SphForcesSorted, CoincidentParticlesAndShortListsMatchTheOracle) {
+  const float box = 0.12f;
+  BubbleParticles p = random_cloud(400, box, 91);
+  for (size_t i = 0; i < 40; i += 4) p.add(p.position(i), Vec3f{}, p.radius[i], p.mass[i]);  // duplicates
+  const std::vector<Vec3f> omega = random_omega(p.size(), 92);
+  const SphForceParams prm = all_on();
+  const Oracle o = brute_force(p, omega, prm);
+  const float R = sph_interaction_radius(p, prm);
+  NeighborGrid g;
+  build_grid(g, p, R, box);
+  BubbleParticles q = p;
+  SphSortedWork w;
+  std::vector<uint32_t> others(p.size());
+  compute_sph_forces_sorted(q, g, omega, prm, ForceWrite::kOverwrite, w, 0.0f, others);
+  expect_matches_oracle(q, o, "duplicates");
+  std::vector<int> lengths_mod4(4, 0);
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(q.fx[i]) && std::isfinite(q.fy[i]) && std::isfinite(q.fz[i])) << i;
+    lengths_mod4[others[i] % 4] += 1;
+  }
+  for (size_t i = 0; i < 40; i += 4) EXPECT_GE(others[i], 1u) << i;  // sees its duplicate
+  for (int m = 0; m < 4; ++m) EXPECT_GT(lengths_mod4[size_t(m)], 0) << m;  // every tail length ran
 }
 
 TEST(SphForcesSorted, ResultsAreIdenticalForOneAndDefaultThreads) {
@@ -566,7 +603,7 @@ TEST(SphForcesSorted, NeighborCapKeepsTheFirstNeighborsInVisitOrder) {
   BubbleParticles full = p, ref = p;
   EXPECT_EQ(compute_sph_forces_sorted(full, g, omega, prm, ForceWrite::kOverwrite, w), 0u);
   compute_sph_forces(ref, g, omega, prm);
-  EXPECT_EQ(full.density, ref.density);
+  expect_within_ulp(full.density, ref.density, "cap 1000");
 }
 
 }  // namespace

@@ -82,6 +82,15 @@ void require_min_below_max(const CheckedTable& t, const std::array<double, 3>& l
              allowed);
 }
 
+// Reads the start / end keys (s) of a [[source]] or [[emitter]]: end must be after start.
+std::pair<float, float> read_time_window(const CheckedTable& t) {
+  const double start = t.number("start"), end = t.number("end");
+  if (!(end > start))
+    t.fail("end", "end = " + num(end) + " s is not after start = " + num(start) + " s",
+           "> start (" + num(start) + " s), or inf");
+  return {float(start), float(end)};
+}
+
 // Reads one [[water]] / [[air]] / [[source]] / [[obstacle]] shape: the keys its kind needs, no
 // others, positive sizes, and overlapping the (already built) domain.
 Shape read_shape(const CheckedTable& t, const DomainDesc& domain) {
@@ -259,12 +268,7 @@ void apply_source_section(const CheckedTable& t, Scene& scene) {
   Source src;
   src.region = read_shape(t, scene.domain);
   src.velocity = to_vec3f(t.vec3("velocity"));
-  const double start = t.number("start"), end = t.number("end");
-  if (!(end > start))
-    t.fail("end", "end = " + num(end) + " s is not after start = " + num(start) + " s",
-           "> start (" + num(start) + " s), or inf");
-  src.start = float(start);
-  src.end = float(end);
+  std::tie(src.start, src.end) = read_time_window(t);
   scene.sources.push_back(src);
 }
 
@@ -381,12 +385,7 @@ void apply_emitter_section(const CheckedTable& t, Scene& scene) {
   e.rate = float(t.number("rate"));
   std::tie(e.r_min, e.r_max) = read_radii(t, scene.bubbles.radius_min, scene.bubbles.radius_max, d.dx);
   e.velocity = to_vec3f(t.vec3("velocity"));
-  const double start = t.number("start"), end = t.number("end");
-  if (!(end > start))
-    t.fail("end", "end = " + num(end) + " s is not after start = " + num(start) + " s",
-           "> start (" + num(start) + " s), or inf");
-  e.start = float(start);
-  e.end = float(end);
+  std::tie(e.start, e.end) = read_time_window(t);
   scene.bubbles.system.emitters.push_back(e);
 }
 

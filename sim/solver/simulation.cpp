@@ -248,11 +248,12 @@ StepStats Simulation::step(double dt_in) {
       const float ga = scene_.gravity[a];
       Array3f& u = vel_[a];
       Array3f& ext = external_[a];
-      st.external_impulse[size_t(a)] =
-          parallel_sum(int64_t(u.count()), [&](int64_t n) { return mass * double(dt) * double(ext[size_t(n)]); });
-      parallel_for(int64_t(u.count()), [&](int64_t n) {
-        u[size_t(n)] += dt * (ga + ext[size_t(n)]);
+      // One pass: each element is updated by exactly one chunk of the deterministic sum.
+      st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
+        const float e = ext[size_t(n)];
+        u[size_t(n)] += dt * (ga + e);
         ext[size_t(n)] = 0.0f;
+        return mass * double(dt) * double(e);
       });
     }
   }

@@ -274,8 +274,7 @@ void BubbleSystem::configure_reactions(const GridDesc& g, const SolidBoundary& s
 }
 
 BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u,
-                                      const Array3f& phi, float dt_grid, MacVelocity& external_accel, float rho_water,
-                                      const MacVelocity* face_density) {
+                                      const Array3f& phi, float dt_grid, MacVelocity& external_accel, float rho_water) {
   BUBBLES_CHECK(dt_grid > 0.0f);
   BUBBLES_CHECK(rho_water > 0.0f);
   BUBBLES_CHECK(phi.count() == 0 || phi.size() == g.res);
@@ -342,13 +341,9 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     st.dt_sub_min = std::min(st.dt_sub_min, float(dt));
   }
 
-  // Once per grid step (§3.3).
-  std::array<double, 3> unapplied{};
-  if (face_density) unapplied = acc_.apply_to(external_accel, dt_grid, *face_density);
-  else acc_.apply_to(external_accel, dt_grid, rho_water);
+  acc_.apply_to(external_accel, dt_grid, rho_water);  // once per grid step (§3.3)
   for (int a = 0; a < 3; ++a)
-    st.impulse_to_grid[size_t(a)] =
-        acc_.particle_impulse()[size_t(a)] - acc_.dropped_impulse()[size_t(a)] - unapplied[size_t(a)];
+    st.impulse_to_grid[size_t(a)] = acc_.particle_impulse()[size_t(a)] - acc_.dropped_impulse()[size_t(a)];
   st.bubbles = p_.size();
   neighbor_capped_total_ += st.neighbor_capped;
   slip_capped_total_ += st.slip_capped;

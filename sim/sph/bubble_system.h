@@ -131,11 +131,10 @@ class BubbleSystem {
   /// MAC faces of g) with water level set phi (cells of g, negative in water; an empty
   /// array means water everywhere, nothing pops), inside the walls/obstacles of solid.
   /// ADDS the accumulated reactions (drag, lift, popping) to external_accel (m/s^2, MAC
-  /// faces, sized for g) once, as J_f / (rho_f dx^3 dt_grid), rho_f = rho_water, or the
-  /// per-face density of face_density when given (two-phase grid). u is not modified.
+  /// faces, sized for g) once, as J_f / (rho_water dx^3 dt_grid), also on a two-phase
+  /// grid (bubbles live in water; docs/design.md). u is not modified.
   BubbleStepStats advance(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
-                          float dt_grid, MacVelocity& external_accel, float rho_water,
-                          const MacVelocity* face_density = nullptr);
+                          float dt_grid, MacVelocity& external_accel, float rho_water);
 
   /// The bubbles (SoA). Forces hold the last substep's non-drag forces. advance() stores
   /// them cell by cell (re-sorted at its start), so index n is not a stable identity

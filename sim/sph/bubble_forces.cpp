@@ -3,6 +3,7 @@
 #include "sim/sph/bubble_forces.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include "sim/core/error.h"
@@ -56,20 +57,75 @@ double bubble_reynolds(double speed, double d, const FluidProps& f) { return f.r
 
 double bubble_eotvos(double d, const FluidProps& f) { return (f.rho_w - f.rho_a) * gravity_norm(f) * d * d / f.sigma; }
 
+double pow_0687(double x) {
+  // (1 + j/16)^0.687 and 1 / (1 + j/16), j = 0..15.
+  static constexpr double kC16[16] = {1, 1.0425286071106916, 1.0842808384196432, 1.1253128957134617,
+                                      1.1656741856369319, 1.205408438396623, 1.2445545979762738, 1.2831475387678677,
+                                      1.3212186485205633, 1.3587963070603246, 1.3959062828280611, 1.432572063953544,
+                                      1.4688151366899751, 1.5046552211543558, 1.5401104721625354, 1.5751976513152075};
+  static constexpr double kInv16[16] = {1, 0.94117647058823528, 0.88888888888888884, 0.84210526315789469,
+                                        0.80000000000000004, 0.76190476190476186, 0.72727272727272729,
+                                        0.69565217391304346, 0.66666666666666663, 0.64000000000000001,
+                                        0.61538461538461542, 0.59259259259259256, 0.5714285714285714,
+                                        0.55172413793103448, 0.53333333333333333, 0.5161290322580645};
+  // 2^(0.687 l), l = 0..7, and 2^(0.687 * 8 h), h = -8..7: 2^(0.687 e) for e = 8h + l.
+  static constexpr double kLo8[8] = {1, 1.6099322752422436, 2.5918819308666672, 4.1727543741194326,
+                                     6.7178519435531223, 10.815286664225006, 17.411879066732858, 28.031946082148025};
+  static constexpr double kHi8[16] = {5.8118333220700284e-14, 2.6228533378529842e-12, 1.1836815081675959e-10,
+                                      5.3418995738619093e-09, 2.4107744237215618e-07, 1.0879712809479834e-05,
+                                      0.00049099637714768954, 0.022158438057491542, 1, 45.129534735500464,
+                                      2036.674905442743, 91914.190890100406, 4148044.6704602065, 187199326.03994146,
+                                      8448218486.9818153, 381264169661.34302};
+  // Binomial coefficients C(0.687, n), n = 1..9.
+  static constexpr double kB[9] = {0.68700000000000006, -0.1075155, 0.047055950499999999, -0.027210103376625001,
+                                   0.018029414497351726, -0.012960144121179665, 0.0098367493879753659,
+                                   -0.0077624248607860609, 0.0063074014452142732};
+  const uint64_t bits = std::bit_cast<uint64_t>(x);
+  const int e = int((bits >> 52) & 0x7ff) - 1023;  // x > 0 normal: x = 2^e m, m in [1, 2)
+  if ((bits >> 63) != 0 || e < -64 || e > 63) return std::pow(x, 0.687);
+  const int j = int((bits >> 48) & 0xf);  // m in [1 + j/16, 1 + (j+1)/16)
+  const double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
+  const double t = (m - (1.0 + double(j) * 0.0625)) * kInv16[j];  // exact difference (Sterbenz), t < 1/16
+  double s = kB[8];
+  for (int n = 7; n >= 0; --n) s = kB[n] + t * s;
+  const int eb = e + 64;  // 0..127 = 8 h' + l, h' = h + 8
+  return (1.0 + t * s) * kC16[j] * kLo8[eb & 7] * kHi8[eb >> 3];
+}
+
 double tomiyama_drag_coefficient(double re, double eo, WaterKind water) {
   if (!(re > 0.0)) return std::numeric_limits<double>::infinity();
-  const double schiller = 1.0 + 0.15 * std::pow(re, 0.687);
+  const double schiller = 1.0 + 0.15 * pow_0687(re);
   const double shape = 8.0 / 3.0 * eo / (eo + 4.0);
   if (water == WaterKind::kClean) return std::max(std::min(16.0 / re * schiller, 48.0 / re), shape);
   return std::max(24.0 / re * schiller, shape);
 }
 
-double drag_k_for(double r, double speed, const BubblePreset& p) {
-  if (p.drag_law == DragLaw::kConstant) return double(p.drag_k);
-  const double d = 2.0 * r;
-  const double re = bubble_reynolds(std::max(speed, 1e-9), d, p.fluid);
-  return 0.5 * tomiyama_drag_coefficient(re, bubble_eotvos(d, p.fluid), p.water) * p.fluid.rho_w * kPi;
+double bubble_morton(const FluidProps& f) {
+  const double mu2 = f.mu_w * f.mu_w;
+  return gravity_norm(f) * mu2 * mu2 * (f.rho_w - f.rho_a) / (f.rho_w * f.rho_w * f.sigma * f.sigma * f.sigma);
 }
+
+double grace_shape_drag_coefficient(double eo, double m, double mu_w) {
+  const double m149 = std::pow(m, -0.149);
+  const double h = 4.0 / 3.0 * eo * m149 * std::pow(mu_w / 0.0009, -0.14);
+  if (!(h > 2.0)) return 0.0;
+  const double j = h <= 59.3 ? 0.94 * std::pow(h, 0.757) : 3.42 * std::pow(h, 0.441);
+  const double re_t = m149 * (j - 0.857);
+  return 4.0 / 3.0 * eo * std::sqrt(eo / m) / (re_t * re_t);
+}
+
+DragKEvaluator::DragKEvaluator(const BubblePreset& p)
+    : constant_(p.drag_law == DragLaw::kConstant),
+      grace_(p.shape_drag == ShapeDrag::kGrace),
+      morton_(bubble_morton(p.fluid)),
+      mu_w_(p.fluid.mu_w),
+      drag_k_(double(p.drag_k)),
+      re_per_speed_d_(p.fluid.rho_w / p.fluid.mu_w),
+      eo_per_d2_((p.fluid.rho_w - p.fluid.rho_a) * gravity_norm(p.fluid) / p.fluid.sigma),
+      k_per_cd_(0.5 * p.fluid.rho_w * kPi),
+      water_(p.water) {}
+
+double drag_k_for(double r, double speed, const BubblePreset& p) { return DragKEvaluator(p)(r, speed); }
 
 float effective_mass(float r, const BubblePreset& p) {
   return float((p.fluid.rho_a + double(p.added_mass_cm) * p.fluid.rho_w) * double(bubble_volume(r)));

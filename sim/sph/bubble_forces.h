@@ -14,6 +14,7 @@
 /// the added mass of the displaced water, see effective_mass). Buoyancy here is the NET
 /// vertical force (displaced water weight minus the air's own weight), so the integrator
 /// must NOT add gravity to bubbles separately.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include "sim/core/vec.h"
@@ -36,6 +37,12 @@ enum class BuoyancyMode {
 enum class TerminalModel {
   kLinear,   ///< U_t = terminal_slope * r ("approximately proportional to r", §4.4).
   kDragLaw,  ///< U_t = terminal_velocity(2 r, preset): the drag law's own steady rise.
+};
+
+/// The deformed-bubble (shape) branch of the drag law (DragLaw::kTomiyama), docs/bubbles.md §3.1.
+enum class ShapeDrag {
+  kTomiyama,  ///< 8/3 Eo/(Eo + 4) in both waters (Tomiyama et al. 1998; = Mendelson's wave analogy at terminal speed).
+  kGrace,     ///< contaminated: C_D,Grace (grace_shape_drag_coefficient); clean: min(8/3 Eo/(Eo + 4), C_D,Grace) where H > 2.
 };
 
 /// How k_drag of eq. (5) is obtained.
@@ -61,6 +68,10 @@ struct BubblePreset {
   bool drag_on = true;                 ///< drag, eq. (5)
   DragLaw drag_law = DragLaw::kTomiyama;
   float drag_k = 0.0f;                 ///< constant k_drag (kg/m^3) for DragLaw::kConstant
+  /// Shape branch of DragLaw::kTomiyama. Default kGrace: the contaminated-system
+  /// ellipsoidal-regime correlation recast as a drag coefficient, and a clean bubble never
+  /// dragged more than a contaminated one (docs/bubbles.md §3.1). No scene key yet.
+  ShapeDrag shape_drag = ShapeDrag::kGrace;
 
   bool lift_on = true;                 ///< lift, eq. (6)
   float lift_cl = 0.5f;                ///< C_L (dimensionless); k_lift = C_L rho_w (kg/m^3)
@@ -90,16 +101,75 @@ struct BubblePreset {
 double bubble_reynolds(double speed, double d, const FluidProps& f);
 /// Eotvos number (rho_w - rho_a) |g| d^2 / sigma (dimensionless), d in m.
 double bubble_eotvos(double d, const FluidProps& f);
+/// x^0.687 (the Schiller-Naumann exponent) without libm: x = 2^e m, m in [1, 2) split at
+/// 1 + j/16, (1 + j/16)^0.687 and 2^(0.687 e) from tables, the rest by the binomial
+/// series of (1 + t)^0.687, 0 <= t < 1/16, to degree 9 (truncation < 6e-15 relative).
+/// Within 1e-13 relative of std::pow for x in [2^-64, 2^64) (test Pow0687MatchesStdPow);
+/// std::pow outside that range (and for x <= 0, NaN, inf).
+double pow_0687(double x);
 /// Tomiyama et al. 1998 single-bubble drag coefficient C_D (dimensionless):
 ///   clean:        max(min(16/Re (1 + 0.15 Re^0.687), 48/Re), 8/3 Eo/(Eo + 4))
 ///   contaminated: max(24/Re (1 + 0.15 Re^0.687), 8/3 Eo/(Eo + 4))
 /// Re > 0 required (returns +inf at Re <= 0).
 double tomiyama_drag_coefficient(double re, double eo, WaterKind water);
+/// Morton number g mu_w^4 (rho_w - rho_a) / (rho_w^2 sigma^3) (dimensionless).
+double bubble_morton(const FluidProps& f);
+/// Drag coefficient of a deformed bubble in contaminated water from Grace, Wairegi &
+/// Nguyen 1976 (Clift, Grace & Weber 1978, eqs. 7-4..7-6): with H = 4/3 Eo M^-0.149
+/// (mu_w / 0.0009 Pa s)^-0.14, J = 0.94 H^0.757 (2 < H <= 59.3) or 3.42 H^0.441 (H > 59.3)
+/// and the terminal Reynolds number Re_T = M^-0.149 (J - 0.857), the drag that balances
+/// buoyancy at Re_T: C_D = 4/3 Eo^(3/2) M^(-1/2) / Re_T^2 (= 4/3 Delta rho g d/(rho_w U^2)).
+/// A function of Eo (the bubble size) only, as Tomiyama's shape branch. 0 for H <= 2
+/// (spherical regime of the correlation: the rigid-sphere branch alone applies).
+/// eo: Eotvos number; m: Morton number; mu_w: Pa s.
+double grace_shape_drag_coefficient(double eo, double m, double mu_w);
 /// k_drag of eq. (5) (kg/m^3) for a bubble of radius r (m) moving at |v_rel| (m/s):
-/// drag_k for DragLaw::kConstant, else C_D(Re, Eo) rho_w pi / 2. Then
+/// drag_k for DragLaw::kConstant, else C_D(Re, Eo) rho_w pi / 2, C_D that of
+/// tomiyama_drag_coefficient with, for ShapeDrag::kGrace, the shape branch replaced by
+/// C_D,Grace (contaminated: max(24/Re (1 + 0.15 Re^0.687), C_D,Grace)) or by
+/// min(8/3 Eo/(Eo + 4), C_D,Grace) (clean). Then
 /// |f_drag| = k_drag r^2 |v_rel|^2 = C_D (rho_w/2) |v_rel|^2 pi r^2 (the standard drag).
 /// At |v_rel| = 0 the drag is zero whatever k is; returns the value at a 1e-9 m/s floor.
 double drag_k_for(double r, double speed, const BubblePreset& p);
+
+/// drag_k_for with the preset's constants (Re and Eo per metre, k per C_D) taken once:
+/// for the per-bubble loops. operator()(r, speed) == drag_k_for(r, speed, preset) bitwise
+/// (drag_k_for is implemented through it).
+class DragKEvaluator {
+ public:
+  /// Takes the constants of p (copied; p may go away).
+  explicit DragKEvaluator(const BubblePreset& p);
+  /// k_drag (kg/m^3) for radius r (m) and slip speed (m/s); see drag_k_for.
+  double operator()(double r, double speed) const { return with_shape(r, speed, shape_cd(r)); }
+  /// The shape-branch C_D (dimensionless) of a bubble of radius r (m): a function of r
+  /// only, so loops may hoist it out of the speed-dependent part.
+  double shape_cd(double r) const {
+    const double d = 2.0 * r, eo = eo_per_d2_ * d * d;
+    const double tomiyama = 8.0 / 3.0 * eo / (eo + 4.0);
+    if (!grace_) return tomiyama;
+    const double grace = grace_shape_drag_coefficient(eo, morton_, mu_w_);
+    if (water_ == WaterKind::kContaminated) return grace;
+    return grace > 0.0 ? std::min(tomiyama, grace) : tomiyama;  // no cap in the correlation's spherical regime
+  }
+  /// k_drag (kg/m^3) at radius r (m) and speed (m/s) given shape = shape_cd(r).
+  double with_shape(double r, double speed, double shape) const {
+    if (constant_) return drag_k_;
+    const double re = re_per_speed_d_ * std::max(speed, 1e-9) * (2.0 * r);
+    const double schiller = 1.0 + 0.15 * pow_0687(re);
+    const double sphere = water_ == WaterKind::kClean ? std::min(16.0 / re * schiller, 48.0 / re) : 24.0 / re * schiller;
+    return k_per_cd_ * std::max(sphere, shape);
+  }
+
+ private:
+  bool constant_;
+  bool grace_;             // ShapeDrag::kGrace
+  double morton_, mu_w_;
+  double drag_k_;          // DragLaw::kConstant value (kg/m^3)
+  double re_per_speed_d_;  // rho_w / mu_w (s/m^2)
+  double eo_per_d2_;       // (rho_w - rho_a) |g| / sigma (1/m^2)
+  double k_per_cd_;        // rho_w pi / 2 (kg/m^3)
+  WaterKind water_;
+};
 
 // ---- pure per-bubble kernels (float; GLSL twins later) ---------------------------------
 

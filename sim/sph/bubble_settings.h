@@ -46,6 +46,14 @@ struct BubbleSystemSettings {
   /// impulse moves. Off: the water is frozen for the whole grid step (the paper's literal
   /// scheme), which is unstable once a bubble outweighs its stencil's water.
   bool water_feedback = true;
+  /// Drag and lift see the water without the bubble's own disturbance (self_induced.h,
+  /// docs/bubbles.md §7): its recent reactions, tracked per bubble, are turned into the
+  /// velocity they induce at the bubble and subtracted from the sampled u (weighted by
+  /// 1 - lambda, lambda = min(1, m_eff/M) as in the water feedback). Needs water_feedback
+  /// (the one-way scheme has no own disturbance within the step to remove, and a water
+  /// reset by the caller none at all). Off: only the own impulse of the current grid step
+  /// at the bubble's current stencil is discounted (the scheme before this switch).
+  bool self_induced_correction = true;
   uint64_t seed = 1;         ///< scene seed: emitters and disturbance
   std::vector<BubbleEmitter> emitters;
 };

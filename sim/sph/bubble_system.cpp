@@ -149,6 +149,18 @@ void BubbleSystem::remove_flagged(size_t* counter) {
       if (flag_[n] == 0) own_impulse_[w++] = own_impulse_[n];
     own_impulse_.resize(w);
   }
+  if (trail_.size() == flag_.size()) {
+    w = 0;
+    for (size_t n = 0; n < flag_.size(); ++n)
+      if (flag_[n] == 0) trail_[w++] = trail_[n];
+    trail_.resize(w);
+  }
+  if (shape_cd_.size() == flag_.size()) {
+    w = 0;
+    for (size_t n = 0; n < flag_.size(); ++n)
+      if (flag_[n] == 0) shape_cd_[w++] = shape_cd_[n];
+    shape_cd_.resize(w);
+  }
   if (counter) *counter += removed;
 }
 
@@ -285,6 +297,7 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
   configure_reactions(g, solid);  // zeroes the accumulator (once per grid step, §3.3)
 
   emit(g, solid, dt_grid, st);
+  trail_.resize(p_.size());  // bubbles added since the last step start with an empty trail
 
   // Bubbles added from outside: clamp into the domain, drop those inside obstacles.
   flag_.assign(p_.size(), 0);
@@ -309,8 +322,19 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     id_tmp_.resize(ids_.size());
     parallel_for(int64_t(ids_.size()), [&](int64_t i) { id_tmp_[size_t(i)] = ids_[order[size_t(i)]]; });
     ids_.swap(id_tmp_);
+    trail_tmp_.resize(trail_.size());
+    parallel_for(int64_t(trail_.size()), [&](int64_t i) { trail_tmp_[size_t(i)] = trail_[order[size_t(i)]]; });
+    trail_.swap(trail_tmp_);
   }
+  for (OwnTrail& tr : trail_) begin_trail_step(tr);
   own_impulse_.assign(p_.size(), Vec3f{});  // each bubble's own reaction this grid step (feedback)
+  {
+    // The drag law's shape branch depends on the radius only (bubble_forces.h): once per
+    // grid step instead of once per substep (it costs a pow and a sqrt).
+    const DragKEvaluator drag_k(s_.preset);
+    shape_cd_.resize(p_.size());
+    parallel_for(int64_t(p_.size()), [&](int64_t i) { shape_cd_[size_t(i)] = drag_k.shape_cd(p_.radius[size_t(i)]); });
+  }
   omega_valid_ = false;  // u changed: the vorticity is recomputed (once per grid step, lazily by box)
   laps.lap("bubbles.step_setup");
 
@@ -323,7 +347,7 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     build_neighbors(g);
     laps.lap("bubbles.sub_neighbors");
     // CFL: the fastest bubble (own speed or the water's) moves at most cfl * r_min.
-    interpolate_velocity(g, u, p_, u_at_, ngrid_.sorted_indices());
+    sample_water(g, u, float(s_.preset.fluid.rho_w));
     const int64_t n = int64_t(p_.size());
     const double s_max = parallel_max(n, [&](int64_t i) {
       return std::max(length(p_.velocity(size_t(i))), length(u_at_[size_t(i)]));
@@ -350,6 +374,32 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
   time_ += double(dt_grid);
   laps.lap("bubbles.step_apply");
   return st;
+}
+
+void BubbleSystem::sample_water(const GridDesc& g, const MacVelocity& u, float rho_w) {
+  // u at every bubble and, with the water feedback on, the velocity change the reactions
+  // accumulated so far this grid step cause there (the accumulator is only written after
+  // the integration, so sampling it here, at the substep's start positions, is what the
+  // integration would sample): one stencil per axis, the grid read once per bubble.
+  const size_t n = p_.size();
+  u_at_.resize(n);
+  const std::span<const uint32_t> order = ngrid_.sorted_indices();
+  BUBBLES_CHECK_EQ(order.size(), n);
+  if (!s_.water_feedback) {
+    parallel_for(int64_t(n), [&](int64_t q) {
+      const uint32_t k = order[size_t(q)];
+      u_at_[k] = sample_velocity_with_feedback(g, u, nullptr, 0.0, p_.position(k), nullptr, nullptr);
+    });
+    return;
+  }
+  du_at_.resize(n);
+  inv_own_at_.resize(n);
+  const std::vector<double>* J[3] = {&acc_.face_impulse(0), &acc_.face_impulse(1), &acc_.face_impulse(2)};
+  const double inv_mass = 1.0 / (double(rho_w) * double(g.dx) * g.dx * g.dx);
+  parallel_for(int64_t(n), [&](int64_t q) {
+    const uint32_t k = order[size_t(q)];
+    u_at_[k] = sample_velocity_with_feedback(g, u, J, inv_mass, p_.position(k), &du_at_[k], &inv_own_at_[k]);
+  });
 }
 
 void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
@@ -403,22 +453,27 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
 
   // Integrate: implicit in drag (file comment), reaction impulse per bubble.
   const bool feedback_on = s_.water_feedback;
-  const float rho_w = float(pr.fluid.rho_w);
+  const bool self_correct = feedback_on && s_.self_induced_correction;
+  const float inv_cell_mass = float(1.0 / (double(pr.fluid.rho_w) * double(g.dx) * g.dx * g.dx));
+  const DragKEvaluator drag_k(pr);
+  const bool drag_on = pr.drag_on;
   impulse_.resize(n);
   flag_.assign(n, 0);
   parallel_for(ni, [&](int64_t i) {
     const size_t k = size_t(i);
     const float r = p_.radius[k];
     const float m = effective_mass(r, pr);
+    const float inv_m = 1.0f / m;
     Vec3f f_nw = p_.force(k);
     if (terminal_drag) {
       // terminal_force's F_drag(U_t) term, dropped above with drag_on = false.
       const double u_t = terminal_speed_for_radius(r, pr);
-      f_nw += up * float(drag_k_for(r, u_t, pr) * double(r) * r * u_t * u_t);
+      f_nw += up * float(drag_k(r, u_t) * double(r) * r * u_t * u_t);
     }
     // The water as the reactions of this grid step's earlier substeps have left it
-    // (reaction_feedback.h): u sampled on the grid plus the velocity change the impulses
-    // accumulated so far will cause, and the water mass M an impulse here acts on.
+    // (reaction_feedback.h, sampled with u by sample_water): u on the grid plus the
+    // velocity change du the impulses accumulated so far will cause, and 1/M, M the water
+    // mass an impulse here acts on.
     // The bubble's OWN part of that change, J_own / M, is the self-induced disturbance:
     // drag laws are defined against the undisturbed water, so a light bubble (m << M)
     // must not see it (measured: seeing it all adds 2-3 % to the rise speed at 3 mm,
@@ -426,24 +481,46 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
     // m/M per grid step. It is kept with the weight lambda = min(1, m/M): the relative
     // velocity then changes by at most the factor (1-lambda) q / (1 + lambda q) <= 0.21
     // per grid step, q = m/M, so the exchange is stable for any mass ratio.
-    ReactionFeedback fb{Vec3f{}, Vec3f(std::numeric_limits<float>::infinity())};
-    Vec3f lambda{};
+    // With the self-induced correction (self_induced.h) the own disturbance removed is
+    // not just this grid step's impulse at the current stencil but the velocity the
+    // bubble's recent reactions (this and earlier grid steps, wherever given) induce
+    // here: this step's with the weight 1 - lambda above (the exchange's stability),
+    // earlier steps' (already in u, explicit) in full; in all at most the slip
+    // |v - u_water| (beyond that the point-particle model does not hold: docs/bubbles.md §7).
+    const Vec3f v = p_.velocity(k);
+    Vec3f du{}, lambda_inv_M{}, u_water{};
     if (feedback_on) {
-      fb = sample_reaction_feedback(acc_, p_.position(k), rho_w);
+      const Vec3f inv_M = inv_own_at_[k];
+      du = du_at_[k];
+      u_water = u_at_[k] + du;
+      Vec3f u_self{}, u_self_now{};
+      if (self_correct) {
+        const OwnTrail& tr = trail_[k];
+        const Vec3f c = g.to_cell_space(p_.position(k));
+        u_self = self_induced_velocity(tr, c, g.dx, inv_cell_mass, 0, tr.current_from);  // earlier grid steps
+        u_self_now = self_induced_velocity(tr, c, g.dx, inv_cell_mass, tr.current_from, tr.count);  // this one
+      }
       for (int a = 0; a < 3; ++a) {
-        lambda[a] = std::min(1.0f, m / fb.own_mass[a]);
-        fb.du[a] -= (1.0f - lambda[a]) * own_impulse_[k][a] / fb.own_mass[a];
+        const float lambda = std::min(1.0f, m * inv_M[a]);
+        if (self_correct) u_self[a] += (1.0f - lambda) * u_self_now[a];
+        else du[a] -= (1.0f - lambda) * own_impulse_[k][a] * inv_M[a];
+        lambda_inv_M[a] = lambda * inv_M[a];
+      }
+      if (self_correct) {
+        const float cap = length(v - u_water), us = length(u_self);
+        if (us > cap) u_self *= cap / us;
+        du -= u_self;
       }
     }
-    const Vec3f v = p_.velocity(k), uu = u_at_[k] + fb.du, v_rel = v - uu;
+    const Vec3f uu = u_at_[k] + du, v_rel = v - uu;
     Vec3f f = f_nw;
     if (pr.lift_on) f += lift_force(v_rel, w_at_[k], bubble_volume(r), k_lift);  // eq. (6)
     float c = 0.0f;                                                             // eq. (5), linearised
-    if (pr.drag_on) {
+    if (drag_on) {
       const float sp = length(v_rel);
-      c = float(drag_k_for(r, double(sp), pr) * double(r) * r * sp);
+      c = float(drag_k.with_shape(r, double(sp), shape_cd_[k]) * double(r) * r * sp);
     }
-    const float h = dt / m;
+    const float h = dt * inv_m;
     // Drag implicit in BOTH partners, per axis a (two-body exchange with the water mass
     // M_a the bubble's own impulse moves):
     //   m (v' - v) = dt f + dt c (u' - v'),   M (u' - u) = -dt c (u' - v')
@@ -453,7 +530,7 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
     // of radius 2 dx carries 16 times its cell's water mass).
     Vec3f vn;
     for (int a = 0; a < 3; ++a) {
-      const float inv_mm = 1.0f / m + (feedback_on ? lambda[a] / fb.own_mass[a] : 0.0f);
+      const float inv_mm = inv_m + lambda_inv_M[a];
       const float slip = (v[a] - uu[a] + h * f[a]) / (1.0f + dt * c * inv_mm);
       vn[a] = v[a] + h * f[a] - h * c * slip;
     }
@@ -471,7 +548,12 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
     Vec3f J;
     for (int a = 0; a < 3; ++a) J[a] = float(-(double(m) * (double(vn[a]) - double(v[a])) - double(dt) * double(f_nw[a])));
     impulse_[k] = J;
-    if (feedback_on) own_impulse_[k] += J;
+    if (self_correct) {
+      record_own_impulse(trail_[k], J, g.dx);  // given at the substep's start position
+      trail_[k].drift += (vn - u_water) * dt;
+    } else if (feedback_on) {
+      own_impulse_[k] += J;
+    }
     p_.set_force(k, f_nw);
     p_.set_velocity(k, vn);
   });

@@ -44,7 +44,9 @@
 /// term implicit):
 ///     v' = (v + dt/m (F_nw + F_lift + c u)) / (1 + dt c / m),   x' = x + v' dt,
 /// (then v' = u + (v' - u) max_slip / |v' - u| where |v' - u| > max_slip_speed),
-/// F_nw = pair + buoyancy + disturbance forces (not exchanged with the water). This is
+/// F_nw = pair + buoyancy + disturbance forces (not exchanged with the water); u is the
+/// sampled water velocity plus the water feedback minus the bubble's own self-induced
+/// velocity (self_induced.h, BubbleSystemSettings::self_induced_correction). This is
 /// unconditionally stable in drag (v' lies between v + dt F/m and u), so the drag
 /// relaxation time m/c (~6 ms at 3 mm) does not limit dt_sub; its fixed point is exactly
 /// the steady state of the explicit force balance (terminal velocity is unbiased).
@@ -91,6 +93,7 @@
 #include "sim/sph/bubble_settings.h"
 #include "sim/sph/grid_transfer.h"
 #include "sim/sph/neighbor_grid.h"
+#include "sim/sph/self_induced.h"
 #include "sim/sph/sph_forces.h"
 
 namespace bubbles {
@@ -199,8 +202,13 @@ class BubbleSystem {
   PhaseTimes* times_ = nullptr;  // not owned; see set_phase_times
   SphSortedWork sph_work_;
   // Scratch (per bubble).
+  void sample_water(const GridDesc& g, const MacVelocity& u, float rho_w);  // u_at_ (+ du_at_, inv_own_at_)
   std::vector<Vec3f> u_at_, w_at_, impulse_;
+  std::vector<Vec3f> du_at_, inv_own_at_;  // per bubble: water feedback du (m/s), 1/M_a (1/kg), reaction_feedback.h
   std::vector<Vec3f> own_impulse_;  // per bubble: its reactions (N s) so far this grid step
+  std::vector<OwnTrail> trail_;     // per bubble: its recent reactions (self_induced.h)
+  std::vector<OwnTrail> trail_tmp_;
+  std::vector<double> shape_cd_;    // per bubble: DragKEvaluator::shape_cd(r), set once per advance()
   std::vector<uint32_t> others_, id_tmp_;
   std::vector<uint8_t> lone_, flag_;
 };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include "sim/core/error.h"
 #include "sim/core/parallel.h"
+#include "sim/sph/corner_stencil.h"
 
 namespace bubbles {
 
@@ -38,6 +39,14 @@ inline float centred_derivative(const GridDesc& g, const MacVelocity& u, int a, 
 // so particles whose bases lie in tiles of kTile >= 2 cells that are one tile apart
 // touch disjoint faces.
 inline Vec3i stencil_base(const FaceStencil (&st)[3]) { return {st[0].i[0], st[1].j[0], st[2].k[0]}; }
+
+// Trilinear samples of the three cell-centred vorticity components at cell-space point c:
+// bitwise {sample_cell_space(omega[0], c), ...} (same clamps, NaN -> 0, and the same lerp
+// order as TrilinearStencil) with one stencil for the three fields and no libm calls.
+inline Vec3f sample_cells3(const std::array<Array3f, 3>& omega, Vec3f c) {
+  const CornerStencil st = corner_stencil(omega[0].size(), c);
+  return {st.value(omega[0].data()), st.value(omega[1].data()), st.value(omega[2].data())};
+}
 
 }  // namespace
 
@@ -105,8 +114,7 @@ void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omeg
   w_at.resize(p.size());
   parallel_for(int64_t(p.size()), [&](int64_t q) {
     const uint32_t n = order[size_t(q)];
-    const Vec3f c = g.to_cell_space(p.position(n));
-    w_at[n] = {sample_cell_space(omega[0], c), sample_cell_space(omega[1], c), sample_cell_space(omega[2], c)};
+    w_at[n] = sample_cells3(omega, g.to_cell_space(p.position(n)));
   });
 }
 

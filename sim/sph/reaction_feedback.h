@@ -24,6 +24,7 @@
 #include <vector>
 #include "sim/core/vec.h"
 #include "sim/grid/mac_grid.h"
+#include "sim/sph/corner_stencil.h"
 #include "sim/sph/grid_transfer.h"
 
 namespace bubbles {
@@ -70,6 +71,43 @@ inline ReactionFeedback sample_reaction_feedback(const ReactionAccumulator& acc,
   ReactionFeedback r;
   for (int a = 0; a < 3; ++a) sample_face_feedback(g, acc.face_impulse(a), a, x, inv_mass, r.du[a], r.own_mass[a]);
   return r;
+}
+
+/// Water velocity at world point x (m/s), bitwise equal to sample_velocity(g, u, x), and,
+/// when J is not null (J[a] the face impulses of axis a, N s, e.g.
+/// ReactionAccumulator::face_impulse), the feedback of sample_reaction_feedback at x
+/// (du bitwise equal; inv_own_mass[a] = 1 / M_a = inv_mass sum_f w_f^2 in 1/kg, the
+/// inverse of ReactionFeedback::own_mass up to its rounding) from ONE stencil per axis, so
+/// a bubble reads each face block once per substep. inv_mass = 1 / (rho dx^3) (1/kg).
+inline Vec3f sample_velocity_with_feedback(const GridDesc& g, const MacVelocity& u,
+                                           const std::vector<double>* const* J, double inv_mass, Vec3f x,
+                                           Vec3f* du, Vec3f* inv_own_mass) {
+  Vec3f out;
+  const Vec3f c0 = g.to_cell_space(x);
+  for (int a = 0; a < 3; ++a) {
+    const Array3f& comp = u[a];
+    const Vec3i n = comp.size();
+    Vec3f c = c0;
+    c[a] += 0.5f;
+    const CornerStencil st = corner_stencil(n, c);  // = TrilinearStencil's clamps, no libm calls
+    const float* f = st.f;
+    const size_t* idx = st.idx;
+    out[a] = st.value(comp.data());
+    if (J == nullptr) continue;
+    // Feedback: the double weights of sample_face_feedback, in its corner order.
+    const double* jf = J[a]->data();
+    const double wx[2] = {double(1.0f - f[0]), double(f[0])}, wy[2] = {double(1.0f - f[1]), double(f[1])},
+                 wz[2] = {double(1.0f - f[2]), double(f[2])};
+    double sum = 0, w2 = 0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const double w = wx[corner & 1] * wy[(corner >> 1) & 1] * wz[corner >> 2];
+      sum += w * jf[idx[corner]];
+      w2 += w * w;
+    }
+    (*du)[a] = float(sum * inv_mass);
+    (*inv_own_mass)[a] = float(inv_mass * std::max(w2, 1e-12));
+  }
+  return out;
 }
 
 }  // namespace bubbles

@@ -112,16 +112,65 @@ TEST(BubbleForces, LargeBubblesRiseAtMendelsonSpeed) {
   // In the Eo branch C_D = 8/3 Eo/(Eo + 4), drag = buoyancy gives exactly
   // U^2 = g d Drho/(2 rho_w) + 2 sigma/(rho_w d) (docs/bubbles.md §3): Mendelson's formula
   // with Drho for rho in the first term (relative difference ~ rho_a/rho_w ~ 1e-3).
+  // (Tomiyama's own shape branch: ShapeDrag::kTomiyama; the physical preset's default
+  // kGrace is checked by GraceShapeBranchReproducesGraceCorrelation.)
   for (double dmm : {3.0, 5.0, 10.0}) {
     const double d = dmm * 1e-3, drho = 998.0 - 1.2;
     const double exact = std::sqrt(9.81 * d * drho / (2 * 998.0) + 2 * 0.0728 / (998.0 * d));
     for (WaterKind w : {WaterKind::kClean, WaterKind::kContaminated}) {
-      const double u = terminal_velocity(d, BubblePreset::physical(w));
+      BubblePreset p = BubblePreset::physical(w);
+      p.shape_drag = ShapeDrag::kTomiyama;
+      const double u = terminal_velocity(d, p);
       // 1e-7: FluidProps::gravity is a float (9.81f = 9.81 (1 + 4e-8)); bisection is to 1e-13.
       EXPECT_NEAR(u, exact, 1e-7 * exact) << dmm << " mm";
       EXPECT_NEAR(u, mendelson_velocity(d, FluidProps{}), 1e-3 * exact) << dmm << " mm";
     }
   }
+}
+
+TEST(BubbleForces, GraceShapeBranchReproducesGraceCorrelation) {
+  // Where the Grace branch wins the max (contaminated, H > 2 and C_D,Grace above the
+  // Schiller-Naumann sphere), drag = buoyancy must give exactly Grace's terminal speed
+  // U = mu/(rho d) M^-0.149 (J - 0.857) (Clift, Grace & Weber eqs. 7-4..7-6), evaluated
+  // here independently from the fluid constants; 1e-9: bisection 1e-13 and the float g.
+  const FluidProps f;
+  const double g = double(length(f.gravity)), drho = f.rho_w - f.rho_a;
+  const double M = g * std::pow(f.mu_w, 4) * drho / (f.rho_w * f.rho_w * std::pow(f.sigma, 3));
+  EXPECT_NEAR(bubble_morton(f), M, 1e-12 * M);
+  const BubblePreset p = BubblePreset::physical(WaterKind::kContaminated);
+  for (double dmm : {2.0, 3.0, 4.0, 5.0, 7.0, 8.0, 10.0, 12.0}) {
+    const double d = dmm * 1e-3, eo = g * drho * d * d / f.sigma;
+    const double H = 4.0 / 3.0 * eo * std::pow(M, -0.149) * std::pow(f.mu_w / 0.0009, -0.14);
+    const double J = H <= 59.3 ? 0.94 * std::pow(H, 0.757) : 3.42 * std::pow(H, 0.441);
+    const double grace = f.mu_w / (f.rho_w * d) * std::pow(M, -0.149) * (J - 0.857);
+    EXPECT_NEAR(terminal_velocity(d, p), grace, 1e-9 * grace) << dmm << " mm";
+  }
+  // Spherical regime (H <= 2, d < 0.55 mm): no shape branch, the rigid sphere alone.
+  EXPECT_EQ(grace_shape_drag_coefficient(bubble_eotvos(0.5e-3, f), M, f.mu_w), 0.0);
+}
+
+TEST(BubbleForces, CleanBubbleNeverRisesSlowerThanContaminatedOne) {
+  // Every branch of the clean law is <= the contaminated one (16/Re <= 24/Re, and the
+  // clean shape branch is capped by C_D,Grace), so U_clean >= U_contaminated for every d.
+  for (double dmm = 0.3; dmm <= 12.0; dmm += 0.1) {
+    const double d = dmm * 1e-3;
+    EXPECT_GE(terminal_velocity(d, BubblePreset::physical(WaterKind::kClean)) * (1 + 1e-12),
+              terminal_velocity(d, BubblePreset::physical(WaterKind::kContaminated)))
+        << dmm << " mm";
+  }
+}
+
+TEST(BubbleForces, Pow0687MatchesStdPow) {
+  // Over the whole table range, both table edges and points inside every 1/16 slot.
+  double worst = 0;
+  for (double x = std::ldexp(1.0, -64); x < std::ldexp(1.0, 64); x *= 1.0123456789) {
+    const double ref = std::pow(x, 0.687);
+    worst = std::max(worst, std::fabs(pow_0687(x) / ref - 1.0));
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_EQ(pow_0687(1.0), 1.0);
+  EXPECT_DOUBLE_EQ(pow_0687(1e30), std::pow(1e30, 0.687));  // outside the tables: std::pow
+  EXPECT_TRUE(std::isnan(pow_0687(-1.0)));
 }
 
 // validation-data.md §5 (Clift, Grace & Weber 1978, water at 20 C).

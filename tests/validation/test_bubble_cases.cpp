@@ -70,14 +70,29 @@ TEST(TerminalVelocityCase, ThreeMillimetreBubbleRisesWithinTenPercentOfClift) {
   const double uw = j["water_velocity_at_bubble_m_s"], ut = j["drag_law_terminal_m_s"];
   EXPECT_DOUBLE_EQ(ref, 0.253);
   EXPECT_LE(std::fabs(v / ref - 1.0), 0.10);
-  // The drag law balances buoyancy at the LOCAL water velocity: slip = U_t(drag law) up to
-  // the lag of sampling u after the step (the drag saw u before it): 2 %.
-  EXPECT_NEAR(slip, ut, 0.02 * ut);
-  // Self-induced water velocity: positive (the reaction pushes water up) and, at r = 0.3
-  // dx, a few per cent of the rise speed (measured 4 %); lab speed = slip + water speed.
+  // The drag sees the water without the bubble's own disturbance (self-induced velocity
+  // correction, docs/bubbles.md §7), so in still water the LAB rise speed is the drag
+  // law's U_t (oracle: bisection of drag = buoyancy). 2 %: the model ignores the
+  // projection's ~10 % trim of the trail (u_self ~ 4 % of U here) and the lag of sampling
+  // u after the step (measured +0.4 %).
+  EXPECT_NEAR(v, ut, 0.02 * ut);
+  // The water at the bubble still moves (the disturbance is real, only the drag ignores
+  // it): positive, a few per cent of U at r = 0.3 dx; lab speed = slip + water speed.
   EXPECT_GT(uw, 0.0);
   EXPECT_LT(uw, 0.08 * v);
   EXPECT_NEAR(v, slip + uw, 0.01 * v);
+}
+
+TEST(TerminalVelocityCase, TenMillimetreBubbleRisesWithinTenPercentOfGrace) {
+  // The largest diameter of the 1-10 mm range, where the self-induced velocity is
+  // largest at r = 0.3 dx (~17 % of U uncorrected, dx = 16.7 mm) and the preset's drag
+  // follows Grace's contaminated-system correlation (bubble_forces.h, ShapeDrag::kGrace).
+  // Oracle for the rise: the drag law's own balance U_t within 2 % (as at 3 mm); target
+  // against the reference (Grace correlation) 10 %.
+  const nlohmann::json j = run_terminal_velocity(ValidateOptions{{{"diameter-mm", "10"}}});
+  const double v = j["velocity_m_s"], ref = j["reference_m_s"], ut = j["drag_law_terminal_m_s"];
+  EXPECT_LE(std::fabs(v / ref - 1.0), 0.10);
+  EXPECT_NEAR(v, ut, 0.02 * ut);
 }
 
 TEST(TerminalVelocityCase, OneWayRiseEqualsDragLawBalance) {

@@ -14,15 +14,18 @@ namespace {
 class TerminalVelocitySweep : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(TerminalVelocitySweep, TwoWayRiseWithinTenPercentOfClift) {
-  // Issue 4 target, contaminated water, r = 0.3 dx. 10 mm is NOT in this list: measured
-  // +25 % (the drag law itself is +12 % above Grace's correlation there, and the
-  // self-induced water velocity adds 13 %; docs/validation.md). 7 mm passes narrowly
-  // (measured +9.98 % with the water feedback): a change of the coupling that moves it is worth a look.
+  // Issue 4 target, contaminated water, r = 0.3 dx, the listed diameters and unlisted ones
+  // (1.5, 4, 8 mm). Measured with the self-induced velocity correction and the Grace shape
+  // branch: -4.3 / -0.4 / +0.7 / +0.3 / +0.4 / +0.3 / +0.2 / -0.0 / -0.7 % (docs/validation.md).
   const nlohmann::json j = run_terminal_velocity(ValidateOptions{{{"diameter-mm", GetParam()}}});
   EXPECT_LE(std::fabs(double(j["rel_error"])), 0.10) << j.dump();
+  // And the lab rise equals the drag law's own balance (self-induced velocity removed): 2 %.
+  EXPECT_NEAR(double(j["velocity_m_s"]), double(j["drag_law_terminal_m_s"]), 0.02 * double(j["drag_law_terminal_m_s"]))
+      << j.dump();
 }
 
-INSTANTIATE_TEST_SUITE_P(Diameters, TerminalVelocitySweep, ::testing::Values("1", "2", "3", "5", "7"));
+INSTANTIATE_TEST_SUITE_P(Diameters, TerminalVelocitySweep,
+                         ::testing::Values("1", "1.5", "2", "3", "4", "5", "7", "8", "10"));
 
 TEST(TerminalVelocitySelfInduction, GrowsAsTheSquareOfRadiusOverDx) {
   // The reaction of one cell crossing is F_b dx / U over a water mass rho dx^3, so at fixed

@@ -30,6 +30,12 @@ class CheckedTable {
   /// Line of the table header (1-based).
   int line() const { return line_; }
 
+  /// True when the table was written in the file; false for an absent optional table
+  /// that the loader validated from its defaults (e.g. [camera] absent: auto-framing).
+  bool written() const { return written_; }
+  /// Marks the table as absent from the file (loader only).
+  void set_written(bool w) { written_ = w; }
+
   /// Dotted key for messages: "water[2].radius".
   std::string dotted(std::string_view key) const;
   /// True when the key was written in the file (false when its default is used).
@@ -73,6 +79,7 @@ class CheckedTable {
   const SectionSpec* spec_ = nullptr;
   std::string file_, path_;
   int line_ = 0;
+  bool written_ = true;
   std::vector<Entry> entries_;
   std::vector<CheckedTable> tables_;
 };

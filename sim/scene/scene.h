@@ -8,6 +8,7 @@
 #include <vector>
 #include "sim/core/vec.h"
 #include "sim/grid/mac_grid.h"
+#include "sim/scene/render_settings.h"
 #include "sim/scene/shapes.h"
 #include "sim/sph/bubble_settings.h"
 
@@ -98,6 +99,8 @@ struct Scene {
   SolverSettings solver;
   OutputSettings output;
   BubbleScene bubbles;
+  RenderSettings render;          ///< [render], [camera], [environment], [light]; seed = scene seed
+  StillFrameSettings still;       ///< [floor], [[bubble]], [[bubble_cloud]], render.obstacles
 };
 
 }  // namespace bubbles

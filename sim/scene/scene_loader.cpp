@@ -299,7 +299,10 @@ Scene load_scene_text(const std::string& text, const std::string& file_label, co
       throw InputError(file_label, 1, s.name, "the scene has no " + header(s) + " table",
                        "a " + header(s) + " table with its required keys");
     // Absent optional single tables still apply their defaults.
-    if (!s.array) checked[s.name].push_back(check_table(toml::table{}, s, file_label, s.name, 1));
+    if (!s.array) {
+      checked[s.name].push_back(check_table(toml::table{}, s, file_label, s.name, 1));
+      checked[s.name].back().set_written(false);
+    }
   }
 
   // 2. Apply in schema order: [domain] is built before the shapes that are checked against it.

@@ -134,6 +134,160 @@ std::vector<KeySpec> shape_keys(const std::string& what) {
   };
 }
 
+// Colours and radiances: linear RGB, non-negative.
+const Range kColor = between(0, 1e6);
+const Range kRadiance = between(0, 1e9);
+const Range kAlbedo = between(0, 1);
+const Range kDirection = between(-1e4, 1e4);
+const Range kIor = between(1, 4);
+
+// The sections that decide how a frame looks ([render], [camera], [environment], [light])
+// and the still-frame content ([floor], [[bubble]], [[bubble_cloud]]); defaults from the
+// default-constructed RenderSettings / StillFrameSettings (render_settings.h).
+void add_render_sections(std::vector<SectionSpec>& s) {
+  const RenderSettings rs{};
+  const CameraSettings& cam = rs.camera;
+  const EnvironmentSettings& env = rs.environment;
+  const AreaLightSettings& light = rs.area_light;
+  const WaterLook& look = rs.water;
+  const StillFrameSettings still{};
+
+  KeySpec bubble_ior = key_float("bubble_ior", "", Presence::Conditional, 0.0, kIor,
+                                 "IOR used at bubble walls (lookdev); physically equal to ior.");
+  bubble_ior.default_doc = "ior";
+  s.push_back({"render", false, false, false,
+               "How frames are sampled and what the water looks like. Writing this table turns rendering on "
+               "(`bubbles run` renders its frames). The water and bubbles are one dielectric solid, water minus "
+               "the bubbles (Hong et al. 2008, section 5), with exact Fresnel at every water/air interface and "
+               "Beer-Lambert absorption inside the water. The render seed is [scene] seed: same seed and "
+               "settings, same image. width * height must be at most 67108864 pixels (64 Mpixel).",
+               {key_bool("enabled", true, "Rendering on or off (default: on when [render] is written, else off)."),
+                key_int("width", Presence::Defaulted, cam.width, between(1, 16384), "Image width in pixels."),
+                key_int("height", Presence::Defaulted, cam.height, between(1, 16384), "Image height in pixels."),
+                key_int("spp", Presence::Defaulted, rs.spp, between(1, 1000000), "Samples per pixel."),
+                key_int("max_depth", Presence::Defaulted, rs.max_depth, between(1, 1024),
+                        "Path vertices before a path is terminated."),
+                key_int("rr_depth", Presence::Defaulted, rs.rr_depth, between(0, 1024),
+                        "Russian roulette starts after this many vertices (>= max_depth: never)."),
+                key_float("exposure", "stops", Presence::Defaulted, from_float(rs.exposure), between(-20, 20),
+                          "PNG = tonemap(2^exposure * radiance); the EXR stays linear and unscaled."),
+                key_float("bubble_radius_scale", "", Presence::Defaulted, from_float(rs.bubble_radius_scale),
+                          above_upto(0, 100), "Multiplies every bubble radius when a frame is built (lookdev)."),
+                key_int("tile_size", Presence::Defaulted, rs.tile_size, between(1, 4096),
+                        "Pixels per tile edge; tiles render in parallel."),
+                key_float("ior", "", Presence::Defaulted, from_float(look.ior), kIor,
+                          "Index of refraction of water relative to air, at every water/air interface."),
+                bubble_ior,
+                key_vec3("absorption", "1/m", Presence::Defaulted, look.absorption, kColor,
+                         "Absorption coefficient sigma_a of water per RGB channel (default: pure water, Pope & "
+                         "Fry 1997 at 650, 550, 450 nm)."),
+                key_float("absorption_scale", "", Presence::Defaulted, from_float(look.absorption_scale),
+                          between(0, 1e6), "Multiplies absorption (0: clear water)."),
+                key_float("roughness", "", Presence::Defaulted, from_float(look.roughness), kAlbedo,
+                          "GGX alpha of the water surface; 0 is a smooth surface with exact Fresnel."),
+                key_float("bubble_roughness", "", Presence::Defaulted, from_float(look.bubble_roughness), kAlbedo,
+                          "GGX alpha of the bubble walls."),
+                key_bool("obstacles", still.obstacles, "Draw the scene's [[obstacle]]s as diffuse meshes.")},
+               &apply_render_section});
+
+  KeySpec eye = key_vec3("eye", "m", Presence::Conditional, {}, kPosition,
+                         "Camera position; absent: auto-framed (see the rule above).");
+  eye.default_doc = "auto";
+  KeySpec target = key_vec3("target", "m", Presence::Conditional, {}, kPosition,
+                            "Point the camera looks at (view direction target - eye); absent: the domain's centre.");
+  target.default_doc = "domain centre";
+  s.push_back({"camera", false, false, false,
+               "Pinhole camera. eye must differ from target and up must not be parallel to the view direction. "
+               "Auto-framing (eye absent, or no [camera] at all): the camera looks at target (default the domain's "
+               "centre) along -z from slightly above, from the direction (0, sin 15 deg, cos 15 deg), at the "
+               "smallest distance at which all 8 corners of the domain box lie within 95 % of the vertical fov "
+               "and of the horizontal fov (tan of the half-angle times width / height). Image row 0 is the top.",
+               {eye, target,
+                key_vec3("up", "", Presence::Defaulted, cam.up, kDirection,
+                         "Approximate up direction (re-orthogonalised against the view direction)."),
+                key_float("fov", "deg", Presence::Defaulted, from_float(cam.fov_y_deg), Range{0, 180, true, true, false},
+                          "Full vertical field of view.")},
+               &apply_camera_section});
+
+  const char* kind_names[] = {"sky", "uniform", "hdr"};
+  KeySpec file = key_string("file", "-",
+                            "kind = \"hdr\": equirectangular image (Radiance .hdr or any float image stb_image "
+                            "reads), relative to the scene file's folder; must exist. Only with kind = \"hdr\".");
+  file.presence = Presence::Conditional;
+  s.push_back({"environment", false, false, false,
+               "Light from everything outside the scene, seen by rays that leave it: a procedural sky (zenith to "
+               "horizon gradient above the horizon, ground colour below, optional sun disk), a uniform colour, or "
+               "an equirectangular HDR image. Radiances are linear RGB.",
+               {key_choice("kind", Presence::Defaulted, {"sky", "uniform", "hdr"}, kind_names[int(env.kind)],
+                           "Which environment."),
+                key_vec3("color", "", Presence::Defaulted, env.color, kColor, "kind = \"uniform\": radiance."),
+                file,
+                key_float("intensity", "", Presence::Defaulted, from_float(env.intensity), between(0, 1e6),
+                          "Multiplies the environment's radiance."),
+                key_float("rotation", "deg", Presence::Defaulted, from_float(env.rotation_deg), between(-360, 360),
+                          "Rotation of the environment about +y."),
+                key_vec3("zenith", "", Presence::Defaulted, env.sky_zenith, kColor, "Sky: radiance straight up."),
+                key_vec3("horizon", "", Presence::Defaulted, env.sky_horizon, kColor, "Sky: radiance at the horizon."),
+                key_vec3("ground", "", Presence::Defaulted, env.ground, kColor, "Sky: radiance below the horizon."),
+                key_vec3("sun_direction", "", Presence::Defaulted, env.sun_direction, kDirection,
+                         "Sky: direction towards the sun (normalised; non-zero when sun_angular_radius > 0)."),
+                key_float("sun_angular_radius", "deg", Presence::Defaulted, from_float(env.sun_angular_radius_deg),
+                          between(0, 90), "Sky: angular radius of the sun disk; 0: no sun."),
+                key_vec3("sun_radiance", "", Presence::Defaulted, env.sun_radiance, kRadiance,
+                         "Sky: radiance of the sun disk.")},
+               &apply_environment_section});
+
+  s.push_back({"light", false, false, false,
+               "An optional one-sided parallelogram area light: points corner + s edge_u + t edge_v, s and t in "
+               "[0, 1], emitting on the side of cross(edge_u, edge_v). Writing this table turns it on. The edges "
+               "must be non-zero and not parallel.",
+               {key_bool("enabled", true, "Light on or off (default: on when [light] is written, else off)."),
+                key_vec3("corner", "m", Presence::Defaulted, light.corner, kPosition, "One corner."),
+                key_vec3("edge_u", "m", Presence::Defaulted, light.edge_u, kDirection, "First edge from the corner."),
+                key_vec3("edge_v", "m", Presence::Defaulted, light.edge_v, kDirection, "Second edge from the corner."),
+                key_vec3("radiance", "", Presence::Defaulted, light.radiance, kRadiance,
+                         "Emitted radiance (linear RGB).")},
+               &apply_light_section});
+
+  KeySpec floor_y = key_float("y", "m", Presence::Conditional, 0.0, kPosition,
+                              "Height of the floor; at most domain min.y (the floor lies under the domain).");
+  floor_y.default_doc = "domain min.y";
+  s.push_back({"floor", false, false, false,
+               "A diffuse floor drawn under the domain: a horizontal square of two triangles, centred under the "
+               "domain and 50 times its largest extent wide. Writing this table turns it on.",
+               {key_bool("enabled", true, "Floor on or off (default: on when [floor] is written, else off)."),
+                floor_y,
+                key_vec3("albedo", "", Presence::Defaulted, still.floor_albedo, kAlbedo,
+                         "Diffuse reflectance (linear RGB)."),
+                key_bool("checker", still.floor_checker,
+                         "Modulate the albedo with a two-tone checker of checker_size squares."),
+                key_float("checker_size", "m", Presence::Defaulted, from_float(still.floor_checker_size),
+                          above_upto(0, 1e4), "Edge of one checker square.")},
+               &apply_floor_section});
+
+  s.push_back({"bubble", true, false, false,
+               "Bubbles of the still frame (`bubbles render SCENE` renders the initial water with them, without "
+               "simulating). Overlapping bubbles render as one merged cavity; a bubble crossing the water surface "
+               "opens it. The radius is at most the domain's largest extent.",
+               {key_vec3("center", "m", Presence::Required, {}, kPosition, "Centre."),
+                key_float("radius", "m", Presence::Required, 0.0, above_upto(0.0, 1e4), "Radius.")},
+               &apply_bubble_section});
+
+  s.push_back({"bubble_cloud", true, false, false,
+               "Random bubbles of the still frame: `count` bubbles with centres uniform in the box [min, max) and "
+               "radii uniform in [radius_min, radius_max), drawn from [scene] seed (same seed, same cloud; cloud n "
+               "uses PCG32 stream n, so a cloud does not change when another one does). radius_min <= radius_max "
+               "<= the domain's largest extent.",
+               {key_vec3("min", "m", Presence::Required, {}, kPosition, "Min corner of the box."),
+                key_vec3("max", "m", Presence::Required, {}, kPosition,
+                         "Max corner of the box, each component > min's."),
+                key_int("count", Presence::Required, 0, between(1, 10000000), "Number of bubbles."),
+                key_float("radius_min", "m", Presence::Required, 0.0, above_upto(0.0, 1e4), "Smallest radius."),
+                key_float("radius_max", "m", Presence::Required, 0.0, above_upto(0.0, 1e4),
+                          "Largest radius, >= radius_min.")},
+               &apply_bubble_cloud_section});
+}
+
 std::vector<SectionSpec> build_schema() {
   const Scene scene_defaults{};
   const SolverSettings solver{};
@@ -318,6 +472,11 @@ std::vector<SectionSpec> build_schema() {
                 key_choice("drag", Presence::Defaulted, {"tomiyama", "constant", "off"}, "tomiyama",
                            "Drag, eq. (5): k_drag from Tomiyama's C_D (k = C_D rho_w pi / 2), a constant "
                            "drag_k, or off."),
+                key_choice("shape_drag", Presence::Defaulted, {"grace", "tomiyama"},
+                           pr.shape_drag == ShapeDrag::kGrace ? "grace" : "tomiyama",
+                           "Drag coefficient of deformed bubbles (Tomiyama's Eo branch): \"grace\" = Grace 1976's "
+                           "correlation recast as C_D (within 10 % of published rise speeds for 1-10 mm, "
+                           "docs/bubbles.md §3.1) or \"tomiyama\" = 8/3 Eo/(Eo + 4) (Mendelson's speed)."),
                 key_float("drag_k", "kg/m^3", Presence::Defaulted, from_float(pr.drag_k), between(0, 1e9),
                           "k_drag of eq. (5) when drag = \"constant\"."),
                 key_bool("lift", pr.lift_on, "Lift, eq. (6), on or off."),
@@ -360,6 +519,10 @@ std::vector<SectionSpec> build_schema() {
                           "Cap on a bubble's speed relative to the water after each substep; the removed "
                           "momentum goes to the water. 0 turns it off. Default 2 m/s, 3-6 times any steady "
                           "bubble slip (stats.jsonl: bubbles_slip_capped)."),
+                key_bool("self_induced_correction", bs.self_induced_correction,
+                         "Drag and lift see the water without the bubble's own reaction (the self-induced "
+                         "velocity of point-particle two-way coupling, docs/bubbles.md §7). Off: bubbles "
+                         "heavier than ~0.1 of their cell's water rise too fast."),
                 key_bool("water_feedback", bs.water_feedback,
                          "Substeps see the water's answer to the reactions already given in the grid step, "
                          "with drag implicit in both bubble and water (stable for bubbles heavier than "
@@ -389,6 +552,8 @@ std::vector<SectionSpec> build_schema() {
   em_end.default_doc = "inf";
   emitter.keys.push_back(em_end);
   s.push_back(emitter);
+
+  add_render_sections(s);
   return s;
 }
 

@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <tuple>
 
@@ -335,6 +336,7 @@ void apply_bubbles_section(const CheckedTable& t, Scene& scene) {
   const std::string& drag = t.text("drag");
   p.drag_on = drag != "off";
   p.drag_law = drag == "constant" ? DragLaw::kConstant : DragLaw::kTomiyama;
+  p.shape_drag = t.text("shape_drag") == "tomiyama" ? ShapeDrag::kTomiyama : ShapeDrag::kGrace;
   p.drag_k = float(t.number("drag_k"));
   if (drag == "constant" && !(p.drag_k > 0.0f))
     t.fail("drag_k", "drag = \"constant\" needs drag_k > 0 (got " + num(p.drag_k) + ")", "> 0 kg/m^3");
@@ -366,6 +368,7 @@ void apply_bubbles_section(const CheckedTable& t, Scene& scene) {
   sp.max_neighbors = int(t.integer("max_neighbors"));
   s.max_slip_speed = float(t.number("max_slip_speed"));
   s.water_feedback = t.boolean("water_feedback");
+  s.self_induced_correction = t.boolean("self_induced_correction");
 }
 
 void apply_emitter_section(const CheckedTable& t, Scene& scene) {
@@ -387,6 +390,221 @@ void apply_emitter_section(const CheckedTable& t, Scene& scene) {
   e.velocity = to_vec3f(t.vec3("velocity"));
   std::tie(e.start, e.end) = read_time_window(t);
   scene.bubbles.system.emitters.push_back(e);
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::array<double, 3> to_array(const Vec3f& v) { return {double(v.x), double(v.y), double(v.z)}; }
+
+// Largest edge (m) of the domain box: the bound on still-frame bubble radii.
+double largest_extent(const DomainDesc& d) {
+  return std::max({double(d.max.x - d.min.x), double(d.max.y - d.min.y), double(d.max.z - d.min.z)});
+}
+
+// |a x b| / (|a| |b|): the sine of the angle between two non-zero vectors.
+double sine_between(const Vec3f& a, const Vec3f& b) {
+  const std::array<double, 3> x = to_array(a), y = to_array(b);
+  const double c0 = x[1] * y[2] - x[2] * y[1], c1 = x[2] * y[0] - x[0] * y[2], c2 = x[0] * y[1] - x[1] * y[0];
+  const double la = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  const double lb = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+  return std::sqrt(c0 * c0 + c1 * c1 + c2 * c2) / (la * lb);
+}
+
+// Below this sine, two directions count as parallel (0.06 degrees).
+constexpr double kParallelSine = 1e-3;
+
+// Enabled flag of a section that is on when written: `enabled` when given, else whether
+// the table is in the file.
+bool enabled_when_written(const CheckedTable& t) { return t.present("enabled") ? t.boolean("enabled") : t.written(); }
+
+// The auto-framed view direction (from the target towards the eye): 15 degrees above +z.
+constexpr double kAutoElevationDeg = 15.0;
+// Fraction of the field of view the domain box fills when auto-framed.
+constexpr double kAutoFill = 0.95;
+
+Vec3f auto_view_back() {
+  const double e = kAutoElevationDeg * kPi / 180.0;
+  return Vec3f(0.0f, float(std::sin(e)), float(std::cos(e)));
+}
+
+}  // namespace
+
+void auto_frame_camera(CameraSettings& camera, const Vec3f& lo, const Vec3f& hi, const Vec3f& target) {
+  // Camera basis: w from the target towards the eye, r to the right, u up (right-handed).
+  const Vec3f w = auto_view_back();
+  const Vec3f r = normalize(cross(camera.up, w));
+  const Vec3f u = cross(w, r);
+  const double ty = kAutoFill * std::tan(0.5 * double(camera.fov_y_deg) * kPi / 180.0);
+  const double tx = ty * double(camera.width) / double(camera.height);
+  // A corner at (x, y, z) in that basis, relative to the target, is seen at depth D - z
+  // from an eye at distance D: inside the frame when |y| <= (D - z) ty and |x| <= (D - z) tx.
+  double dist = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3f p((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    const Vec3f q = p - target;
+    const double x = dot(q, r), y = dot(q, u), z = dot(q, w);
+    dist = std::max({dist, z + std::fabs(y) / ty, z + std::fabs(x) / tx});
+  }
+  camera.target = target;
+  camera.eye = target + w * float(dist);
+}
+
+void apply_render_section(const CheckedTable& t, Scene& scene) {
+  RenderSettings& r = scene.render;
+  r.enabled = enabled_when_written(t);
+  r.camera.width = int(t.integer("width"));
+  r.camera.height = int(t.integer("height"));
+  const int64_t pixels = int64_t(r.camera.width) * r.camera.height;
+  if (pixels > kMaxRenderPixels)
+    t.fail(t.present("height") || !t.present("width") ? "height" : "width",
+           "width * height = " + std::to_string(r.camera.width) + " * " + std::to_string(r.camera.height) + " = " +
+               std::to_string(pixels) + " pixels is more than an image may have",
+           "width * height <= " + std::to_string(kMaxRenderPixels) + " pixels (64 Mpixel)");
+  r.spp = int(t.integer("spp"));
+  r.max_depth = int(t.integer("max_depth"));
+  r.rr_depth = int(t.integer("rr_depth"));
+  r.seed = scene.seed;
+  r.exposure = float(t.number("exposure"));
+  r.bubble_radius_scale = float(t.number("bubble_radius_scale"));
+  r.tile_size = int(t.integer("tile_size"));
+  WaterLook& w = r.water;
+  w.ior = float(t.number("ior"));
+  w.bubble_ior = t.present("bubble_ior") ? float(t.number("bubble_ior")) : w.ior;
+  w.absorption = to_vec3f(t.vec3("absorption"));
+  w.absorption_scale = float(t.number("absorption_scale"));
+  w.roughness = float(t.number("roughness"));
+  w.bubble_roughness = float(t.number("bubble_roughness"));
+  scene.still.obstacles = t.boolean("obstacles");
+}
+
+void apply_camera_section(const CheckedTable& t, Scene& scene) {
+  CameraSettings& c = scene.render.camera;
+  const DomainDesc& d = scene.domain;
+  c.up = to_vec3f(t.vec3("up"));
+  c.fov_y_deg = float(t.number("fov"));
+  if (!(length(c.up) > 0.0f)) t.fail("up", "up = [0, 0, 0] has no direction", "a non-zero [x, y, z]");
+  const Vec3f target = t.present("target") ? to_vec3f(t.vec3("target")) : (d.min + d.max) * 0.5f;
+  if (t.present("eye")) {
+    c.eye = to_vec3f(t.vec3("eye"));
+    c.target = target;
+  } else {
+    if (sine_between(c.up, auto_view_back()) < kParallelSine)
+      t.fail("up", "up = " + vec_text(c.up) + " is parallel to the auto-framed view direction " +
+                       vec_text(-auto_view_back()),
+             "a direction not parallel to " + vec_text(-auto_view_back()) + " (or give camera.eye)");
+    auto_frame_camera(c, d.min, d.max, target);
+  }
+  const Vec3f view = c.target - c.eye;
+  if (!(length(view) > 0.0f))
+    t.fail("eye", "eye = " + vec_text(c.eye) + " m is the same point as target = " + vec_text(c.target) + " m",
+           "a point other than camera.target " + vec_text(c.target) + " m");
+  if (sine_between(c.up, view) < kParallelSine)
+    t.fail("up", "up = " + vec_text(c.up) + " is parallel to the view direction target - eye = " + vec_text(view),
+           "a direction not parallel to target - eye = " + vec_text(view));
+}
+
+void apply_environment_section(const CheckedTable& t, Scene& scene) {
+  EnvironmentSettings& e = scene.render.environment;
+  const std::string& kind = t.text("kind");
+  e.kind = kind == "hdr" ? EnvironmentSettings::Kind::Hdr
+                         : (kind == "uniform" ? EnvironmentSettings::Kind::Uniform : EnvironmentSettings::Kind::Sky);
+  e.color = to_vec3f(t.vec3("color"));
+  e.intensity = float(t.number("intensity"));
+  e.rotation_deg = float(t.number("rotation"));
+  e.sky_zenith = to_vec3f(t.vec3("zenith"));
+  e.sky_horizon = to_vec3f(t.vec3("horizon"));
+  e.ground = to_vec3f(t.vec3("ground"));
+  e.sun_direction = to_vec3f(t.vec3("sun_direction"));
+  e.sun_angular_radius_deg = float(t.number("sun_angular_radius"));
+  e.sun_radiance = to_vec3f(t.vec3("sun_radiance"));
+  if (e.sun_angular_radius_deg > 0.0f && !(length(e.sun_direction) > 0.0f))
+    t.fail("sun_direction", "sun_direction = [0, 0, 0] has no direction, but sun_angular_radius > 0",
+           "a non-zero [x, y, z], or sun_angular_radius = 0 (no sun)");
+  const std::string allowed_file = "a path to an existing image file, relative to the scene file's folder";
+  if (kind != "hdr") {
+    if (t.present("file"))
+      t.fail("file", "is only used with kind = \"hdr\", not kind = \"" + kind + "\"",
+             "absent unless kind = \"hdr\"");
+    e.hdr_path.clear();
+    return;
+  }
+  if (!t.present("file")) t.fail("file", "is required with kind = \"hdr\"", allowed_file);
+  const std::filesystem::path p = std::filesystem::path(scene.source_file).parent_path() / t.text("file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec))
+    t.fail("file", "no such image file: " + p.lexically_normal().string(), allowed_file);
+  e.hdr_path = p.lexically_normal().string();
+}
+
+void apply_light_section(const CheckedTable& t, Scene& scene) {
+  AreaLightSettings& l = scene.render.area_light;
+  l.enabled = enabled_when_written(t);
+  l.corner = to_vec3f(t.vec3("corner"));
+  l.edge_u = to_vec3f(t.vec3("edge_u"));
+  l.edge_v = to_vec3f(t.vec3("edge_v"));
+  l.radiance = to_vec3f(t.vec3("radiance"));
+  for (const char* key : {"edge_u", "edge_v"})
+    if (!(length(to_vec3f(t.vec3(key))) > 0.0f))
+      t.fail(key, std::string(key) + " = [0, 0, 0] is not an edge", "a non-zero [x, y, z] m");
+  if (sine_between(l.edge_u, l.edge_v) < kParallelSine)
+    t.fail("edge_v", "edge_v = " + vec_text(l.edge_v) + " m is parallel to edge_u = " + vec_text(l.edge_u) +
+                         " m: the light has no area",
+           "a vector not parallel to edge_u " + vec_text(l.edge_u) + " m");
+}
+
+void apply_floor_section(const CheckedTable& t, Scene& scene) {
+  StillFrameSettings& s = scene.still;
+  const DomainDesc& d = scene.domain;
+  s.floor = enabled_when_written(t);
+  const double y = t.present("y") ? t.number("y") : double(d.min.y);
+  if (float(y) > d.min.y)
+    t.fail("y", "y = " + num(y) + " m is above the domain's bottom min.y = " + num(d.min.y) + " m",
+           "<= domain min.y (" + num(d.min.y) + " m): the floor lies under the domain");
+  s.floor_y = float(y);
+  s.floor_albedo = to_vec3f(t.vec3("albedo"));
+  s.floor_checker = t.boolean("checker");
+  s.floor_checker_size = float(t.number("checker_size"));
+}
+
+namespace {
+
+// Fails on `key` when radius r (m) exceeds the domain's largest extent.
+void require_radius_within_domain(const CheckedTable& t, const char* key, double r, const DomainDesc& d) {
+  const double big = largest_extent(d);
+  if (r > big)
+    t.fail(key, std::string(key) + " = " + num(r) + " m is larger than the domain (largest extent " + num(big) + " m)",
+           "> 0 and <= " + num(big) + " m (the domain's largest extent)");
+}
+
+}  // namespace
+
+void apply_bubble_section(const CheckedTable& t, Scene& scene) {
+  StillBubble b;
+  b.center = to_vec3f(t.vec3("center"));
+  const double r = t.number("radius");
+  require_radius_within_domain(t, "radius", r, scene.domain);
+  b.radius = float(r);
+  scene.still.bubbles.push_back(b);
+}
+
+void apply_bubble_cloud_section(const CheckedTable& t, Scene& scene) {
+  const auto lo = t.vec3("min"), hi = t.vec3("max");
+  require_min_below_max(t, lo, hi, " (a bubble cloud needs a box of positive size)",
+                        "each component > the same component of " + t.path() + ".min");
+  StillBubbleCloud c;
+  c.min = to_vec3f(lo);
+  c.max = to_vec3f(hi);
+  c.count = t.integer("count");
+  const double r0 = t.number("radius_min"), r1 = t.number("radius_max");
+  if (!(r1 >= r0))
+    t.fail("radius_max", "radius_max = " + num(r1) + " m is less than radius_min = " + num(r0) + " m",
+           ">= radius_min (" + num(r0) + " m)");
+  require_radius_within_domain(t, "radius_max", r1, scene.domain);
+  c.radius_min = float(r0);
+  c.radius_max = float(r1);
+  scene.still.clouds.push_back(c);
 }
 
 }  // namespace bubbles

@@ -6,4 +6,5 @@ bubbles_test(test_scene LABELS unit
     scene_reference_test.cpp
     scene_files_test.cpp
     memory_estimate_test.cpp
+    render_sections_test.cpp
   DEPS bubbles_scene)

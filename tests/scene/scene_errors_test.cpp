@@ -4,52 +4,20 @@
 
 #include <string>
 #include "sim/core/error.h"
+#include "tests/scene/bad_scene.h"
 #include "sim/scene/memory_estimate.h"
 #include "sim/scene/scene_loader.h"
 
 namespace bubbles {
 namespace {
 
-// A valid scene of 8 lines; cases append to it (line 9 onwards) or replace it.
-const std::string kBase =
-    "[domain]\n"                    // 1
-    "min = [0, 0, 0]\n"             // 2
-    "max = [1, 0.5, 0.5]\n"         // 3
-    "cells = 20\n"                  // 4
-    "[[water]]\n"                   // 5
-    "shape = \"box\"\n"             // 6
-    "min = [0, 0, 0]\n"             // 7
-    "max = [0.5, 0.25, 0.5]\n";     // 8
+const std::string& kBase = testing::kBaseScene;  // 8 lines; cases append from line 9
 
-struct BadScene {
-  const char* name;       // test name
-  std::string text;       // the scene
-  std::string key;        // expected InputError::key()
-  int line;               // expected InputError::line()
-  std::string allowed;    // expected substring of InputError::allowed()
-  std::string message;    // expected substring of what() (besides file, key and allowed)
-};
+using testing::BadScene;
 
 class MalformedScene : public ::testing::TestWithParam<BadScene> {};
 
-TEST_P(MalformedScene, IsRejectedWithFileLineKeyAndAllowedRange) {
-  const BadScene& c = GetParam();
-  try {
-    load_scene_text(c.text, "bad.toml");
-    FAIL() << "scene was accepted:\n" << c.text;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), "bad.toml") << what;
-    EXPECT_EQ(e.key(), c.key) << what;
-    EXPECT_EQ(e.line(), c.line) << what;
-    EXPECT_NE(e.allowed().find(c.allowed), std::string::npos) << "allowed = " << e.allowed() << "\n" << what;
-    // The message itself carries file:line, the key and the allowed range.
-    EXPECT_NE(what.find("bad.toml:" + std::to_string(c.line)), std::string::npos) << what;
-    EXPECT_NE(what.find("'" + c.key + "'"), std::string::npos) << what;
-    EXPECT_NE(what.find("(allowed: " + e.allowed() + ")"), std::string::npos) << what;
-    EXPECT_NE(what.find(c.message), std::string::npos) << what;
-  }
-}
+TEST_P(MalformedScene, IsRejectedWithFileLineKeyAndAllowedRange) { testing::expect_rejected(GetParam()); }
 
 std::string with_domain(const std::string& domain_lines) {
   return "[domain]\n" + domain_lines +

@@ -2,6 +2,7 @@
 // scenes/default.toml, and the named scenes have the set-ups their comments promise.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -131,6 +132,62 @@ TEST(SceneFiles, AirPocketIsATwoPhaseSealedTankWithASubmergedBubble) {
   }
   // 18 cm of water above the bubble's top.
   EXPECT_NEAR(w.b.y - (b.a.y + b.radius), 0.18f, 1e-6f);
+}
+
+TEST(SceneFiles, StillBubblesIsARenderedPoolWithACloudSurfaceBubblesAndAMergedPair) {
+  const Scene s = load_scene_file(kScenes + "/still_bubbles.toml");
+  EXPECT_TRUE(s.render.enabled);
+  EXPECT_EQ(s.render.camera.width, 640);
+  EXPECT_EQ(s.render.camera.height, 360);
+  EXPECT_EQ(s.render.spp, 16);
+  EXPECT_EQ(s.render.environment.kind, EnvironmentSettings::Kind::Sky);
+  EXPECT_TRUE(s.still.floor);
+  EXPECT_TRUE(s.still.floor_checker);
+  EXPECT_LE(s.still.floor_y, s.domain.min.y);
+  // One water box with at least one cell of air between it and every domain face, so the
+  // sampled level set closes it (the renderer's lattice ends at the cell centres).
+  ASSERT_EQ(s.water.size(), 1u);
+  const Shape& w = s.water[0];
+  ASSERT_EQ(w.kind, Shape::Kind::Box);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(w.a[a] - s.domain.min[a], s.domain.dx * 0.999f) << a;
+    EXPECT_GE(s.domain.max[a] - w.b[a], s.domain.dx * 0.999f) << a;
+  }
+  // A few hundred cloud bubbles, wholly under water.
+  ASSERT_EQ(s.still.clouds.size(), 1u);
+  const StillBubbleCloud& c = s.still.clouds[0];
+  EXPECT_GE(c.count, 100);
+  EXPECT_LE(c.count, 1000);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(c.min[a] - c.radius_max, w.a[a]) << a;
+    EXPECT_LE(c.max[a] + c.radius_max, w.b[a]) << a;
+  }
+  // Bubbles crossing the surface, and an overlapping pair under water.
+  int crossing = 0, overlapping = 0;
+  const auto& b = s.still.bubbles;
+  for (size_t i = 0; i < b.size(); ++i) {
+    crossing += std::fabs(b[i].center.y - w.b.y) < b[i].radius;
+    for (size_t j = i + 1; j < b.size(); ++j)
+      overlapping += length(b[i].center - b[j].center) < b[i].radius + b[j].radius &&
+                     b[i].center.y + b[i].radius < w.b.y && b[j].center.y + b[j].radius < w.b.y;
+  }
+  EXPECT_GE(crossing, 2);
+  EXPECT_GE(overlapping, 1);
+  // The camera frames the pool: all 8 corners in front of it and inside the image.
+  const CameraSettings& cam = s.render.camera;
+  const Vec3f fwd = normalize(cam.target - cam.eye);
+  const Vec3f right = normalize(cross(fwd, cam.up));
+  const Vec3f up = cross(right, fwd);
+  const double ty = std::tan(0.5 * double(cam.fov_y_deg) * M_PI / 180.0);
+  const double tx = ty * double(cam.width) / double(cam.height);
+  for (int n = 0; n < 8; ++n) {
+    const Vec3f p((n & 1) ? w.b.x : w.a.x, (n & 2) ? w.b.y : w.a.y, (n & 4) ? w.b.z : w.a.z);
+    const Vec3f q = p - cam.eye;
+    const double depth = dot(q, fwd);
+    ASSERT_GT(depth, 0.0) << n;
+    EXPECT_LT(std::fabs(dot(q, up)) / depth, ty) << n;
+    EXPECT_LT(std::fabs(dot(q, right)) / depth, tx) << n;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // docs/scenes.md is printed from the schema; the committed copy must match it, and the
 // schema must describe exactly what the loader does.
 #include <gtest/gtest.h>
+#include "tests/scene/bad_scene.h"
 
 #include <fstream>
 #include <sstream>
@@ -58,43 +59,7 @@ TEST(SceneReference, ListsEveryKeyOfEverySection) {
 TEST(SceneSchema, EveryDocumentedRangeIsEnforcedAtItsBounds) {
   // For each bounded Int/Float key of the single-table sections: a value just outside a
   // bound is rejected naming that key, a value on a closed bound is accepted.
-  const std::string base =
-      "[domain]\nmin = [0, 0, 0]\nmax = [1, 0.5, 0.5]\ncells = 20\n"
-      "[[water]]\nshape = \"box\"\nmin = [0, 0, 0]\nmax = [0.5, 0.25, 0.5]\n";
-  int checked = 0;
-  for (const char* section : {"scene", "physics", "solver", "output"}) {
-    const SectionSpec& s = *find_section(section);
-    for (const KeySpec& k : s.keys) {
-      if (k.type != KeyType::Int && k.type != KeyType::Float) continue;
-      for (int side = 0; side < 2; ++side) {
-        const double bound = side == 0 ? k.range.lo : k.range.hi;
-        const bool open = side == 0 ? k.range.lo_open : k.range.hi_open;
-        if (!std::isfinite(bound)) continue;
-        const double step = k.type == KeyType::Int ? 1.0 : std::max(1e-12, std::fabs(bound) * 1e-3);
-        const double outside = open ? bound : (side == 0 ? bound - step : bound + step);
-        auto literal = [&](double v) {
-          if (k.type == KeyType::Int) return std::to_string(int64_t(v));
-          std::ostringstream o;
-          o.precision(17);
-          o << std::scientific << v;
-          return o.str();
-        };
-        const std::string bad = base + "[" + section + "]\n" + k.name + " = " + literal(outside) + "\n";
-        try {
-          load_scene_text(bad, "r.toml");
-          ADD_FAILURE() << section << "." << k.name << " = " << literal(outside) << " accepted";
-        } catch (const InputError& e) {
-          EXPECT_EQ(e.key(), std::string(section) + "." + k.name);
-          EXPECT_EQ(e.allowed(), allowed_text(k));
-        }
-        if (!open) {
-          const std::string good = base + "[" + section + "]\n" + k.name + " = " + literal(bound) + "\n";
-          EXPECT_NO_THROW(load_scene_text(good, "r.toml")) << section << "." << k.name << " = " << bound;
-        }
-        ++checked;
-      }
-    }
-  }
+  const int checked = testing::check_documented_ranges({"scene", "physics", "solver", "output"}, testing::kBaseScene);
   EXPECT_GE(checked, 15);  // the solver/output/physics/scene bounds exist
 }
 

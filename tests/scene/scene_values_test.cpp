@@ -448,7 +448,8 @@ TEST(SceneBubbles, EveryWrittenSwitchAndCoefficientIsReadBack) {
                                       "disturbance_accel = 0.7\npressure = false\npressure_k = 3\ncohesion = true\n"
                                       "cohesion_k = 2e-9\nvorticity_confinement = true\nvorticity_epsilon = 4e-6\n"
                                       "support_scale = 2.5\nmax_neighbors = 40\nmax_slip_speed = 1.5\n"
-                                      "water_feedback = false\n"
+                                      "water_feedback = false\nself_induced_correction = false\n"
+                                      "shape_drag = \"tomiyama\"\n"
                                       "[[emitter]]\nmin = [0.1, 0, 0.1]\nmax = [0.9, 0.05, 0.4]\nrate = 3\n"
                                       "radius_max = 0.02\nvelocity = [0, 0.1, 0]\nstart = 0.5\nend = 2\n",
                                   "t.toml");
@@ -490,6 +491,8 @@ TEST(SceneBubbles, EveryWrittenSwitchAndCoefficientIsReadBack) {
   EXPECT_EQ(sp.max_neighbors, 40);
   EXPECT_FLOAT_EQ(st.max_slip_speed, 1.5f);
   EXPECT_FALSE(st.water_feedback);
+  EXPECT_FALSE(st.self_induced_correction);
+  EXPECT_EQ(p.shape_drag, ShapeDrag::kTomiyama);
   ASSERT_EQ(st.emitters.size(), 1u);
   const BubbleEmitter& e = st.emitters[0];
   EXPECT_FLOAT_EQ(e.r_min, 0.01f);  // [bubbles] radius_min

@@ -12,7 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BUBBLES_ENABLE_VULKAN "Vulkan compute backend" OFF)
-option(BUBBLES_ENABLE_EMBREE "Embree renderer" OFF)
+option(BUBBLES_ENABLE_EMBREE "Embree renderer (render/)" ON)
 option(BUBBLES_ENABLE_OPENVDB "OpenVDB caches" ON)
 option(BUBBLES_ENABLE_OSMESA "OSMesa headless preview" OFF)
 option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -29,6 +29,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_subdirectory(sim)
+if(BUBBLES_ENABLE_EMBREE)
+  add_subdirectory(render)
+endif()
 add_subdirectory(app)
 
 if(BUBBLES_BUILD_TESTS)

@@ -24,6 +24,7 @@ PACKAGES=(
   libopenvdb-dev libboost-iostreams-dev libblosc-dev
   libgtest-dev googletest libbenchmark-dev
   gnuplot-nox
+  libembree-dev libopenexr-dev libstb-dev
 )
 
 BUILD_DIR="${BUBBLES_BUILD_DIR:-build}"

@@ -2,9 +2,16 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # bubbles_test(NAME LABELS l1 [l2] SOURCES ... DEPS ...): one GoogleTest executable whose
-# tests are registered with CTest one by one, labelled (unit, validation, slow, ...).
+# tests are registered with CTest one by one, with one label (unit, render, validation, slow).
 function(bubbles_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;SOURCES;DEPS" ${ARGN})
+  # gtest_discover_tests flattens a list inside PROPERTIES, so only the first of several
+  # labels would reach CTest (a "slow" second label would be lost): one label per test.
+  list(LENGTH ARG_LABELS n_labels)
+  if(NOT n_labels EQUAL 1)
+    message(FATAL_ERROR "bubbles_test(${name}): give exactly one label (unit, render, validation or slow), "
+                        "got '${ARG_LABELS}'")
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
@@ -25,3 +32,6 @@ add_subdirectory(io)
 add_subdirectory(solver)
 add_subdirectory(validation)
 add_subdirectory(app)
+if(BUBBLES_ENABLE_EMBREE)
+  add_subdirectory(render)
+endif()

@@ -1,0 +1,3 @@
+bubbles_test(render_geometry_test LABELS render
+  SOURCES level_set_field_test.cpp bubble_hash_grid_test.cpp embree_csg_scene_test.cpp
+  DEPS bubbles_render_geometry bubbles_render_analytic)

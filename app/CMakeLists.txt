@@ -1,11 +1,17 @@
-# The `bubbles` command. Thin: CLI11 parsing here, all work in sim/.
+# The `bubbles` command. Thin: CLI11 parsing here, all work in sim/ and render/.
 # bubbles_cli_args has no sim/ dependencies beyond core, so its unit tests build alone.
 add_library(bubbles_cli_args STATIC cli_args.cpp progress.cpp)
 target_include_directories(bubbles_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bubbles_cli_args PUBLIC bubbles_core PRIVATE bubbles_warnings)
 
-add_library(bubbles_cli STATIC run_command.cpp validate_command.cpp bench_command.cpp)
+if(NOT BUBBLES_ENABLE_EMBREE)
+  message(FATAL_ERROR "BUBBLES_ENABLE_EMBREE=OFF is not supported yet: `bubbles render`, `run` and `lookdev` need "
+                      "the Embree renderer (Debian: libembree-dev libopenexr-dev libstb-dev)")
+endif()
+add_library(bubbles_cli STATIC run_command.cpp render_command.cpp validate_command.cpp bench_command.cpp)
 target_link_libraries(bubbles_cli PUBLIC bubbles_cli_args bubbles_sim nlohmann_json::nlohmann_json
+                      bubbles_render_scene bubbles_render_geometry bubbles_render_integrator bubbles_render_image
+                      bubbles_render_lookdev bubbles_render_validation bubbles_render_bench
                       PRIVATE bubbles_warnings)
 
 add_executable(bubbles main.cpp)

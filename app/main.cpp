@@ -7,9 +7,12 @@
 #include <CLI/CLI.hpp>
 #include "app/bench_command.h"
 #include "app/cli_args.h"
+#include "app/render_command.h"
 #include "app/run_command.h"
 #include "app/validate_command.h"
 #include "sim/core/error.h"
+#include "render/bench/render_bench.h"
+#include "render/lookdev/lookdev.h"
 #include "sim/io/atomic_file.h"
 
 #ifndef BUBBLES_VERSION
@@ -51,6 +54,39 @@ int cli_main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "simulate a scene file into DIR (cache, stats)");
   simulate->add_option("SCENE", sim_flags.options.scene_path, "scene file (TOML)")->required();
   add_run_flags(simulate, sim_flags);
+
+  // render / lookdev
+  RenderCommandOptions render_opts;
+  std::string render_frames;
+  int render_spp = 0, render_width = 0, render_height = 0;
+  bool render_no_exr = false;
+  CLI::App* render_cmd = app.add_subcommand("render", "render a scene's still frame, or the frames of a run folder, "
+                                                       "to DIR/NNNN.png and NNNN.exr (linear, with depth/normal/mask AOVs)");
+  render_cmd->add_option("INPUT", render_opts.input, "scene file (TOML) or a run folder written by `bubbles run`")
+      ->required();
+  render_cmd->add_option("-o,--output", render_opts.out_dir, "output folder")->capture_default_str();
+  render_cmd->add_option("--frames", render_frames, "run folder: frames A-B or N to render (default: all cached)");
+  render_cmd->add_option("--spp", render_spp, "samples per pixel (default: the scene's [render] spp)");
+  render_cmd->add_option("--width", render_width, "image width in pixels (default: the scene's)");
+  render_cmd->add_option("--height", render_height, "image height in pixels (default: the scene's)");
+  render_cmd->add_flag("--no-exr", render_no_exr, "write only the PNG");
+  render_cmd->add_flag("-q,--quiet", render_opts.quiet, "no progress output");
+
+  LookdevCommandOptions look_opts;
+  int look_spp = 0, look_width = 0, look_height = 0;
+  CLI::App* lookdev = app.add_subcommand("lookdev", "render one frame under every combination of --vary settings "
+                                                    "and write a labelled contact sheet");
+  lookdev->add_option("INPUT", look_opts.input, "scene file (TOML) or a run folder")->required();
+  lookdev->add_option("--frame", look_opts.frame, "frame of a run folder (a scene file has frame 1)")
+      ->check(CLI::Range(1, kMaxFrameNumber))
+      ->capture_default_str();
+  std::string vary_help = "KEY=V1,V2,... (repeatable); keys:";
+  for (const auto& [key, what] : render::lookdev_keys()) vary_help += " " + key;
+  lookdev->add_option("--vary", look_opts.vary, vary_help)->required();
+  lookdev->add_option("-o,--output", look_opts.out_dir, "output folder")->capture_default_str();
+  lookdev->add_option("--spp", look_spp, "samples per pixel (default: the scene's)");
+  lookdev->add_option("--width", look_width, "image width in pixels (default: the scene's)");
+  lookdev->add_option("--height", look_height, "image height in pixels (default: the scene's)");
 
   // validate
   CLI::App* validate = app.add_subcommand("validate", "run one named accuracy case and print its metrics");
@@ -95,6 +131,24 @@ int cli_main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
   bench_sph->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
+  CLI::App* bench_render = bench->add_subcommand("render", "BVH build and rays per second of the CSG renderer per "
+                                                           "bubble count, a full frame, and the OpenVDB voxel baseline");
+  render::RenderBenchOptions render_bench;
+  std::string render_counts_text = "1000,100000,1000000";
+  bool render_bench_no_frame = false, render_bench_no_voxel = false;
+  bench_render->add_option("--counts", render_counts_text, "bubble counts, comma-separated")->capture_default_str();
+  bench_render->add_option("--width", render_bench.width, "full-frame width")->check(CLI::Range(1, 16384))->capture_default_str();
+  bench_render->add_option("--height", render_bench.height, "full-frame height")->check(CLI::Range(1, 16384))->capture_default_str();
+  bench_render->add_option("--spp", render_bench.spp, "full-frame samples per pixel")->check(CLI::Range(1, 65536))->capture_default_str();
+  bench_render->add_option("--frame-bubbles", render_bench.frame_bubbles, "bubbles in the full frame")
+      ->check(CLI::Range(int64_t(0), int64_t(100000000)))
+      ->capture_default_str();
+  bench_render->add_option("--repeats", render_bench.repeats, "builds timed per count (median)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_render->add_flag("--no-frame", render_bench_no_frame, "skip the full frame");
+  bench_render->add_flag("--no-voxel", render_bench_no_voxel, "skip the OpenVDB voxel baseline");
+  bench_render->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
 
   try {
     app.parse(argc, argv);
@@ -107,9 +161,24 @@ int cli_main(int argc, char** argv) {
     RunFlags& f = run->parsed() ? run_flags : sim_flags;
     if (!f.frames.empty()) f.options.frames = parse_frame_range(f.frames);
     f.options.version = BUBBLES_VERSION;
+    f.options.render_frames = run->parsed();
     run_simulation(f.options);
-    if (run->parsed())
-      std::printf("images: none yet; the renderer arrives in a later issue (run == simulate for now)\n");
+    return kExitOk;
+  }
+  if (render_cmd->parsed()) {
+    if (!render_frames.empty()) render_opts.frames = parse_frame_range(render_frames);
+    if (render_cmd->count("--spp")) render_opts.spp = render_spp;
+    if (render_cmd->count("--width")) render_opts.width = render_width;
+    if (render_cmd->count("--height")) render_opts.height = render_height;
+    render_opts.exr = !render_no_exr;
+    run_render(render_opts);
+    return kExitOk;
+  }
+  if (lookdev->parsed()) {
+    if (lookdev->count("--spp")) look_opts.spp = look_spp;
+    if (lookdev->count("--width")) look_opts.width = look_width;
+    if (lookdev->count("--height")) look_opts.height = look_height;
+    run_lookdev_command(look_opts);
     return kExitOk;
   }
   if (validate->parsed()) {
@@ -136,6 +205,15 @@ int cli_main(int argc, char** argv) {
         run_sph_benchmark(parse_bubble_counts(counts_text), sph_repeats, sph_substeps, per_cell);
     if (bench_json) std::cout << result.dump(2) << "\n";
     else std::cout << sph_bench_text(result);
+    return kExitOk;
+  }
+  if (bench_render->parsed()) {
+    render_bench.bubble_counts.clear();
+    for (size_t n : parse_bubble_counts(render_counts_text)) render_bench.bubble_counts.push_back(int64_t(n));
+    render_bench.full_frame = !render_bench_no_frame;
+    render_bench.voxel_baseline = !render_bench_no_voxel;
+    const nlohmann::json result = render::run_render_bench(render_bench, bench_json);
+    if (bench_json) std::cout << result.dump(2) << "\n";
     return kExitOk;
   }
   return kExitBadInput;  // unreachable: a subcommand is required

@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include "app/progress.h"
+#include "app/render_command.h"
+#include "render/scene/frame_builder.h"
+#include "sim/sph/bubble_system.h"
 #include "sim/backend/backend.h"
 #include "sim/core/error.h"
 #include "sim/core/timer.h"
@@ -50,6 +53,7 @@ void run_simulation(const RunOptions& o) {
   const Scene scene = o.scene_path.empty() ? builtin_default_scene() : load_scene_file(o.scene_path);
   const FrameRange range = o.frames.value_or(FrameRange{1, scene.output.frames});
   const bool write_cache = scene.output.write_vdb;
+  const bool write_images = o.render_frames && scene.render.enabled;
 
   std::printf("scene: %s (%s)\nbackend: %s\n", scene.name.c_str(), scene.source_file.c_str(), backend.c_str());
   std::fflush(stdout);
@@ -57,9 +61,12 @@ void run_simulation(const RunOptions& o) {
   // Step 2: the output folder.
   const std::string dir = o.out_dir;
   const std::string cache_dir = dir + "/cache";
+  const std::string image_dir = dir + "/images";
   make_directories(write_cache ? cache_dir : dir);
+  if (write_images) make_directories(image_dir);
   remove_stale_temp_files(dir);  // left by a run that was killed mid-write
   if (write_cache) remove_stale_temp_files(cache_dir);
+  if (write_images) remove_stale_temp_files(image_dir);
   StatsLog stats(dir);
 
   RunRecord rec;
@@ -74,7 +81,10 @@ void run_simulation(const RunOptions& o) {
       {"frames", {{"first", range.first}, {"last", range.last}, {"fps", scene.output.fps}}},
       {"grid", {{"res", {scene.domain.res.x, scene.domain.res.y, scene.domain.res.z}}, {"dx", scene.domain.dx},
                 {"origin", {scene.domain.min.x, scene.domain.min.y, scene.domain.min.z}}}},
-      {"outputs", {{"cache", write_cache ? "cache/NNNN.vdb" : ""}, {"stats", "stats.jsonl"}}},
+      {"outputs",
+       {{"cache", write_cache ? "cache/NNNN.vdb" : ""},
+        {"images", write_images ? "images/NNNN.png, images/NNNN.exr" : ""},
+        {"stats", "stats.jsonl"}}},
   };
   write_run_json(dir, rec.to_json("running"));
 
@@ -92,6 +102,15 @@ void run_simulation(const RunOptions& o) {
                           FrameMeta{fs.frame, fs.time, scene.hash, o.version});
         fs.seconds["write"] = w.seconds();
         ++rec.frames_written;
+      }
+      if (write_images && f >= range.first) {
+        RenderSettings rs = scene.render;
+        rs.seed = scene.seed + uint64_t(f);  // a fresh noise pattern per frame, same for the same run
+        const render::RenderFrame frame = render::frame_from_state(
+            scene, sim.grid(), sim.phi(), sim.bubbles() ? &sim.bubbles()->particles() : nullptr, fs.frame, fs.time);
+        const std::string stem = image_dir + "/" + frame_file_name(fs.frame).substr(0, 4);
+        const FrameRenderTimes t = render_frame_to_files(frame, rs, stem + ".png", stem + ".exr");
+        fs.seconds["render"] = t.build + t.render + t.write;
       }
       stats.append(frame_stats_json(fs));
       rec.frames_done = f;
@@ -111,8 +130,8 @@ void run_simulation(const RunOptions& o) {
   }
   progress.finish();
 
-  std::printf("wrote %d frame%s to %s/ (%scache/, stats.jsonl, run.json) in %s\n", rec.frames_written,
-              rec.frames_written == 1 ? "" : "s", dir.c_str(), write_cache ? "" : "no ",
+  std::printf("wrote %d frame%s to %s/ (%scache/, %simages/, stats.jsonl, run.json) in %s\n", rec.frames_written,
+              rec.frames_written == 1 ? "" : "s", dir.c_str(), write_cache ? "" : "no ", write_images ? "" : "no ",
               format_duration(rec.wall.seconds()).c_str());
 }
 

@@ -13,10 +13,12 @@ struct RunOptions {
   std::optional<FrameRange> frames;   ///< frames to write; default 1..scene frames
   std::string device = "auto";        ///< auto | cpu | vulkan, resolved by sim/backend
   bool quiet = false;                 ///< no progress lines
+  bool render_frames = false;         ///< `run`: render each written frame when the scene has [render]
   std::string version;                ///< bubbles version written into outputs
 };
 
-/// Simulates frames 1..last, writing DIR/cache/NNNN.vdb for frames first..last,
+/// Simulates frames 1..last, writing DIR/cache/NNNN.vdb for frames first..last (and,
+/// with render_frames and a scene with render sections, DIR/images/NNNN.png + .exr),
 /// one DIR/stats.jsonl line per simulated frame and DIR/run.json after each frame
 /// (status "running", then "done" or "failed"). Every file is written atomically when
 /// its frame is done, so after a failure the last good frame is on disk.

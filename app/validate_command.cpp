@@ -3,11 +3,30 @@
 #include <algorithm>
 #include <sstream>
 #include "sim/core/error.h"
+#include "render/validation/render_cases.h"
 #include "sim/validation/validation.h"
 
 namespace bubbles {
 
 namespace {
+
+// The simulation's cases followed by the renderer's (render/ registers its own list:
+// nothing in sim/ includes render/).
+const std::vector<ValidationCase>& all_cases() {
+  static const std::vector<ValidationCase> cases = [] {
+    std::vector<ValidationCase> v = validation_cases();
+    const std::vector<ValidationCase>& r = render::render_validation_cases();
+    v.insert(v.end(), r.begin(), r.end());
+    return v;
+  }();
+  return cases;
+}
+
+const ValidationCase* find_case(const std::string& name) {
+  for (const ValidationCase& c : all_cases())
+    if (c.name == name) return &c;
+  return nullptr;
+}
 
 std::string join_flags(const std::vector<std::string>& names) {
   std::string s;
@@ -17,7 +36,7 @@ std::string join_flags(const std::vector<std::string>& names) {
 
 std::string case_names() {
   std::string s;
-  for (const ValidationCase& c : validation_cases()) s += (s.empty() ? "" : ", ") + c.name;
+  for (const ValidationCase& c : all_cases()) s += (s.empty() ? "" : ", ") + c.name;
   return s;
 }
 
@@ -27,14 +46,14 @@ std::vector<std::string> validate_option_names() {
   // Reserved for the cases of later issues (bubble rise, two-phase, ...) so their flags
   // exist before the cases do; a case accepts only those in its own list.
   std::vector<std::string> names = {"res", "method", "scheme", "case", "ratio", "steps", "scene", "diameter-mm", "water"};
-  for (const ValidationCase& c : validation_cases())
+  for (const ValidationCase& c : all_cases())
     for (const std::string& o : c.options)
       if (std::find(names.begin(), names.end(), o) == names.end()) names.push_back(o);
   return names;
 }
 
 nlohmann::json run_validation_case(const std::string& name, const std::map<std::string, std::string>& given) {
-  const ValidationCase* c = find_validation_case(name);
+  const ValidationCase* c = find_case(name);
   if (!c) throw InputError("", 0, "CASE", "unknown validation case '" + name + "'", case_names());
   ValidateOptions opts;
   for (const auto& [key, value] : given) {
@@ -48,14 +67,14 @@ nlohmann::json run_validation_case(const std::string& name, const std::map<std::
 std::string validation_case_list(bool json) {
   if (json) {
     nlohmann::json list = nlohmann::json::array();
-    for (const ValidationCase& c : validation_cases())
+    for (const ValidationCase& c : all_cases())
       list.push_back({{"name", c.name}, {"summary", c.summary}, {"options", c.options}});
     return list.dump(2) + "\n";
   }
   size_t width = 0;
-  for (const ValidationCase& c : validation_cases()) width = std::max(width, c.name.size());
+  for (const ValidationCase& c : all_cases()) width = std::max(width, c.name.size());
   std::ostringstream s;
-  for (const ValidationCase& c : validation_cases())
+  for (const ValidationCase& c : all_cases())
     s << c.name << std::string(width + 2 - c.name.size(), ' ') << c.summary << "  [" << join_flags(c.options) << "]\n";
   return s.str();
 }

@@ -59,12 +59,43 @@ frames = 2
 fps = 24.0
 )";
 
+// A 3D 12^3 pool with two bubbles and tiny render settings: renders in well under a second.
+const char* kTinyRenderScene = R"(
+[scene]
+name = "tiny-render"
+seed = 5
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.12, 0.12]
+cells = 12
+[[water]]
+shape = "box"
+min = [0.02, 0.02, 0.02]
+max = [0.10, 0.07, 0.10]
+[[bubble]]
+center = [0.06, 0.05, 0.06]
+radius = 0.008
+[[bubble]]
+center = [0.066, 0.05, 0.06]
+radius = 0.008
+[render]
+width = 24
+height = 16
+spp = 2
+[floor]
+[output]
+frames = 2
+fps = 24.0
+)";
+
 TEST(Cli, HelpOfTheCommandAndEachSubcommandExitsZero) {
   TestDir dir;
   const Result top = run_bubbles(dir, "--help");
   EXPECT_EQ(top.exit_code, 0) << top.err;
-  for (const char* sub : {"run", "simulate", "validate", "bench"}) EXPECT_TRUE(contains(top.out, sub)) << sub;
-  for (const char* sub : {"run", "simulate", "validate", "bench", "bench projection"}) {
+  for (const char* sub : {"run", "simulate", "render", "lookdev", "validate", "bench"})
+    EXPECT_TRUE(contains(top.out, sub)) << sub;
+  for (const char* sub : {"run", "simulate", "render", "lookdev", "validate", "bench", "bench projection",
+                          "bench sph", "bench render"}) {
     const Result r = run_bubbles(dir, std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub << ": " << r.err;
     EXPECT_TRUE(contains(r.out, "Usage")) << sub << ": " << r.out;
@@ -129,8 +160,10 @@ TEST(Cli, ValidateListShowsEveryRegisteredCase) {
   const Result j = run_bubbles(dir, "validate --list --json");
   EXPECT_EQ(j.exit_code, 0) << j.err;
   const nlohmann::json list = nlohmann::json::parse(j.out);
-  ASSERT_EQ(list.size(), validation_cases().size());
-  for (size_t n = 0; n < list.size(); ++n) EXPECT_EQ(list[n].at("name"), validation_cases()[n].name);
+  // The simulation's cases in their order, then the renderer's (render-csg, ...).
+  ASSERT_GT(list.size(), validation_cases().size());
+  for (size_t n = 0; n < validation_cases().size(); ++n) EXPECT_EQ(list[n].at("name"), validation_cases()[n].name);
+  EXPECT_EQ(list[validation_cases().size()].at("name"), "render-csg");
 }
 
 TEST(Cli, ValidateOptionTheCaseDoesNotTakeExitsTwoNamingFlagAndAccepted) {
@@ -223,6 +256,94 @@ TEST(Cli, UnwritableOutputExitsOne) {
   const Result r = run_bubbles(dir, "run tiny.toml -o taken");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "taken")) << r.err;
+}
+
+// `render SCENE`: the still frame as PNG + EXR (with AOVs) and render.json; nothing
+// temporary left behind.
+TEST(Cli, RenderOfASceneWritesItsStillFrameAsPngAndExr) {
+  TestDir dir;
+  write_text(dir / "pool.toml", kTinyRenderScene);
+  const Result r = run_bubbles(dir, "render pool.toml -o img");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "2 bubbles")) << r.out;
+  EXPECT_GT(std::filesystem::file_size(dir / "img/0001.png"), 0u);
+  EXPECT_GT(std::filesystem::file_size(dir / "img/0001.exr"), 0u);
+  const nlohmann::json rec = nlohmann::json::parse(read_all(dir / "img/render.json"));
+  EXPECT_EQ(rec.at("frames").size(), 1u);
+  EXPECT_EQ(rec.at("frames")[0].at("bubbles"), 2);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "img"))
+    EXPECT_FALSE(contains(e.path().filename().string(), ".tmp-")) << e.path();
+}
+
+TEST(Cli, RenderOfAMissingInputOrBadFlagExitsTwo) {
+  TestDir dir;
+  const Result missing = run_bubbles(dir, "render nowhere.toml -o img");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_TRUE(contains(missing.err, "nowhere.toml")) << missing.err;
+  write_text(dir / "pool.toml", kTinyRenderScene);
+  const Result spp = run_bubbles(dir, "render pool.toml -o img --spp 0");
+  EXPECT_EQ(spp.exit_code, 2);
+  EXPECT_TRUE(contains(spp.err, "--spp")) << spp.err;
+  const Result frames = run_bubbles(dir, "render pool.toml -o img --frames 2-3");
+  EXPECT_EQ(frames.exit_code, 2);
+  EXPECT_TRUE(contains(frames.err, "--frames")) << frames.err;
+}
+
+// `run` of a scene with [render] renders every written frame into DIR/images/; `render
+// DIR` renders the cached frames again; a cache of another scene is refused by name.
+TEST(Cli, RunRendersEachFrameAndRenderReadsTheRunFolder) {
+  TestDir dir;
+  write_text(dir / "pool.toml", kTinyRenderScene);
+  const Result r = run_bubbles(dir, "run pool.toml -o out");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/images/0001.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/images/0002.exr"));
+  std::ifstream stats(dir / "out/stats.jsonl");
+  std::string line;
+  std::getline(stats, line);
+  EXPECT_TRUE(nlohmann::json::parse(line).at("seconds").contains("render")) << line;
+
+  const Result again = run_bubbles(dir, "render out -o again --frames 2");
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "again/0001.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "again/0002.png"));
+
+  const Result absent = run_bubbles(dir, "render out -o again --frames 5");
+  EXPECT_EQ(absent.exit_code, 2);
+  EXPECT_TRUE(contains(absent.err, "0005.vdb")) << absent.err;
+
+  // The same run folder, pointed at a different scene file: the hash check refuses it.
+  std::string other = kTinyRenderScene;
+  other.replace(other.find("seed = 5"), 8, "seed = 6");
+  write_text(dir / "pool.toml", other);
+  const Result foreign = run_bubbles(dir, "render out -o again");
+  EXPECT_EQ(foreign.exit_code, 2);
+  EXPECT_TRUE(contains(foreign.err, "0001.vdb")) << foreign.err;
+  EXPECT_TRUE(contains(foreign.err, "another scene")) << foreign.err;
+
+  // `simulate` never renders.
+  const Result sim = run_bubbles(dir, "simulate pool.toml -o simonly");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "simonly/images"));
+}
+
+TEST(Cli, LookdevWritesEveryVariantAndALabelledContactSheet) {
+  TestDir dir;
+  write_text(dir / "pool.toml", kTinyRenderScene);
+  const Result r = run_bubbles(dir, "lookdev pool.toml --vary ior=1.2,1.333 --vary exposure=0,1 -o look");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (int i = 1; i <= 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "look/lookdev_%03d.png", i);
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "look/contact_sheet.png"));
+  const Result bad = run_bubbles(dir, "lookdev pool.toml --vary iro=1.2 -o look");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(contains(bad.err, "ior")) << bad.err;  // did you mean
+  const Result range = run_bubbles(dir, "lookdev pool.toml --vary roughness=2 -o look");
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_TRUE(contains(range.err, "roughness")) << range.err;
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace bubbles::render {
 
 /// The water body: a level set sampled at cell centres of `grid` (m, negative in water,
 /// positive in air; the surface is its zero set under trilinear interpolation).
-/// Empty (phi.size() == 0) when the frame has no water.
+/// Empty (phi.count() == 0) when the frame has no water.
 struct WaterLevelSet {
   GridDesc grid;   ///< cell (i,j,k) has its centre at grid.cell_center(i,j,k)
   Array3f phi;     ///< m; res == grid.res

@@ -57,13 +57,13 @@ void check_size_flags(std::optional<int> spp, std::optional<int> width, std::opt
   if (height && (*height < 1 || *height > 16384)) throw InputError("", 0, "--height", "out of range", "1..16384");
 }
 
+}  // namespace
+
 std::string frame_stem(int frame) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%04d", frame);
   return buf;
 }
-
-}  // namespace
 
 std::vector<int> cached_frames(const std::string& run_dir) {
   std::vector<int> frames;
@@ -79,37 +79,35 @@ std::vector<int> cached_frames(const std::string& run_dir) {
   return frames;
 }
 
-RenderInput load_render_input(const std::string& path, int frame) {
+RenderSource open_render_source(const std::string& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    RenderInput in{scene_of_run_dir(path), {}, {}};
-    const std::string file = path + "/cache/" + frame_file_name(frame);
-    if (!fs::exists(file, ec))
-      throw InputError(file, 0, "--frame", "frame " + std::to_string(frame) + " is not in the cache",
-                       "a frame the run wrote (cache/NNNN.vdb)");
-    const SurfaceFrame cached = read_surface_vdb(file);
-    if (cached.meta.scene_hash != in.scene.hash)
-      throw InputError(file, 0, "scene_hash",
-                       "the cache was written by another scene (hash " + cached.meta.scene_hash + ", scene " +
-                           in.scene.source_file + " has " + in.scene.hash + ")",
-                       "a cache of the scene named in run.json");
-    in.frame = render::frame_from_cache(cached, &in.scene);
-    in.label = file;
-    return in;
-  }
+  if (fs::is_directory(path, ec)) return RenderSource{scene_of_run_dir(path), path, path};
   if (!fs::exists(path, ec)) throw InputError(path, 0, "", "no such scene file or run folder");
-  RenderInput in{load_scene_file(path), {}, {}};
-  in.frame = render::still_frame(in.scene);
-  in.label = path + " (still frame)";
-  return in;
+  return RenderSource{load_scene_file(path), "", path};
+}
+
+RenderInput load_render_frame(const RenderSource& src, int frame) {
+  if (!src.from_run()) return RenderInput{render::still_frame(src.scene), src.path + " (still frame)"};
+  const std::string file = src.run_dir + "/cache/" + frame_file_name(frame);
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    throw InputError(file, 0, "--frame", "frame " + std::to_string(frame) + " is not in the cache",
+                     "a frame the run wrote (cache/NNNN.vdb)");
+  SurfaceFrame cached = read_surface_vdb(file);
+  if (cached.meta.scene_hash != src.scene.hash)
+    throw InputError(file, 0, "scene_hash",
+                     "the cache was written by another scene (hash " + cached.meta.scene_hash + ", scene " +
+                         src.scene.source_file + " has " + src.scene.hash + ")",
+                     "a cache of the scene named in run.json");
+  return RenderInput{render::frame_from_cache(std::move(cached), &src.scene), file};
 }
 
 FrameRenderTimes render_frame_to_files(const render::RenderFrame& frame, const RenderSettings& settings,
-                                       const std::string& png_path, const std::string& exr_path) {
+                                       const render::Environment& env, const std::string& png_path,
+                                       const std::string& exr_path) {
   FrameRenderTimes t;
   Stopwatch w;
   const render::EmbreeCsgScene geometry(frame);
-  const render::Environment env(settings.environment);
   t.build = w.seconds();
   render::RenderStats rs;
   const render::Image img = render::render_image(geometry, frame, settings, env, &rs);
@@ -124,10 +122,9 @@ FrameRenderTimes render_frame_to_files(const render::RenderFrame& frame, const R
 
 void run_render(const RenderCommandOptions& o) {
   check_size_flags(o.spp, o.width, o.height);
-  std::error_code ec;
-  const bool from_run = fs::is_directory(o.input, ec);
+  const RenderSource src = open_render_source(o.input);
   std::vector<int> frames{1};
-  if (from_run) {
+  if (src.from_run()) {
     frames = cached_frames(o.input);
     if (o.frames) {
       std::vector<int> chosen;
@@ -147,11 +144,12 @@ void run_render(const RenderCommandOptions& o) {
   remove_stale_temp_files(o.out_dir);
   nlohmann::json record = {{"input", o.input}, {"frames", nlohmann::json::array()}};
   Stopwatch wall;
+  const RenderSettings s = settings_with_overrides(src.scene, o.spp, o.width, o.height);
+  const render::Environment env(s.environment);
   for (int f : frames) {
-    const RenderInput in = load_render_input(o.input, f);
-    const RenderSettings s = settings_with_overrides(in.scene, o.spp, o.width, o.height);
+    const RenderInput in = load_render_frame(src, f);
     const std::string stem = o.out_dir + "/" + frame_stem(f);
-    const FrameRenderTimes t = render_frame_to_files(in.frame, s, stem + ".png", o.exr ? stem + ".exr" : "");
+    const FrameRenderTimes t = render_frame_to_files(in.frame, s, env, stem + ".png", o.exr ? stem + ".exr" : "");
     if (!o.quiet)
       std::printf("frame %d (%s): %zu bubbles, %dx%d at %d spp: build %.2f s, render %.2f s (%.3g rays/s)\n", f,
                   in.label.c_str(), in.frame.bubble_count(), s.camera.width, s.camera.height, s.spp, t.build,
@@ -174,8 +172,9 @@ void run_lookdev_command(const LookdevCommandOptions& o) {
   std::vector<render::LookdevVary> vary;
   for (const std::string& v : o.vary) vary.push_back(render::parse_vary(v));
   render::check_vary_keys_unique(vary);
-  const RenderInput in = load_render_input(o.input, o.frame);
-  const RenderSettings base = settings_with_overrides(in.scene, o.spp, o.width, o.height);
+  const RenderSource src = open_render_source(o.input);
+  const RenderInput in = load_render_frame(src, o.frame);
+  const RenderSettings base = settings_with_overrides(src.scene, o.spp, o.width, o.height);
   make_directories(o.out_dir);
   remove_stale_temp_files(o.out_dir);
   const render::LookdevResult r = render::run_lookdev(in.frame, base, vary, o.out_dir);

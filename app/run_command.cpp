@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include "app/progress.h"
 #include "app/render_command.h"
@@ -54,6 +55,9 @@ void run_simulation(const RunOptions& o) {
   const FrameRange range = o.frames.value_or(FrameRange{1, scene.output.frames});
   const bool write_cache = scene.output.write_vdb;
   const bool write_images = o.render_frames && scene.render.enabled;
+  // Built once: an HDR environment is read from disk once per run, not per frame.
+  std::optional<render::Environment> env;
+  if (write_images) env.emplace(scene.render.environment);
 
   std::printf("scene: %s (%s)\nbackend: %s\n", scene.name.c_str(), scene.source_file.c_str(), backend.c_str());
   std::fflush(stdout);
@@ -108,8 +112,8 @@ void run_simulation(const RunOptions& o) {
         rs.seed = scene.seed + uint64_t(f);  // a fresh noise pattern per frame, same for the same run
         const render::RenderFrame frame = render::frame_from_state(
             scene, sim.grid(), sim.phi(), sim.bubbles() ? &sim.bubbles()->particles() : nullptr, fs.frame, fs.time);
-        const std::string stem = image_dir + "/" + frame_file_name(fs.frame).substr(0, 4);
-        const FrameRenderTimes t = render_frame_to_files(frame, rs, stem + ".png", stem + ".exr");
+        const std::string stem = image_dir + "/" + frame_stem(fs.frame);
+        const FrameRenderTimes t = render_frame_to_files(frame, rs, *env, stem + ".png", stem + ".exr");
         fs.seconds["render"] = t.build + t.render + t.write;
       }
       stats.append(frame_stats_json(fs));

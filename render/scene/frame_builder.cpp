@@ -205,12 +205,12 @@ RenderFrame frame_from_state(const Scene& scene, const GridDesc& grid, const Arr
   return f;
 }
 
-RenderFrame frame_from_cache(const SurfaceFrame& cached, const Scene* scene) {
+RenderFrame frame_from_cache(SurfaceFrame cached, const Scene* scene) {
   RenderFrame f;
   f.frame = cached.meta.frame;
   f.time = cached.meta.time;
   f.water.grid = cached.grid;
-  f.water.phi = cached.phi;
+  f.water.phi = std::move(cached.phi);
   if (scene) f.meshes = scene_meshes(*scene);
   return f;
 }

@@ -27,8 +27,8 @@ RenderFrame still_frame(const Scene& scene);
 RenderFrame frame_from_state(const Scene& scene, const GridDesc& grid, const Array3f& phi,
                              const BubbleParticles* bubbles, int frame, double time);
 
-/// A cache frame (surface level set; bubbles once the cache holds them) with the scene's
-/// meshes when the scene is known (nullptr: no meshes).
-RenderFrame frame_from_cache(const SurfaceFrame& cached, const Scene* scene);
+/// A cache frame (surface level set, moved in; bubbles once the cache holds them) with
+/// the scene's meshes when the scene is known (nullptr: no meshes).
+RenderFrame frame_from_cache(SurfaceFrame cached, const Scene* scene);
 
 }  // namespace bubbles::render

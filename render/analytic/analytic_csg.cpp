@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "sim/core/error.h"
+#include "sim/core/parallel.h"
 
 namespace bubbles::render {
 namespace {
@@ -71,6 +72,14 @@ struct Event {
 };
 
 }  // namespace
+
+WaterLevelSet sample_water_level_set(const AnalyticWater& water, const GridDesc& grid) {
+  WaterLevelSet w;
+  w.grid = grid;
+  w.phi.resize(grid.res);
+  parallel_for_3d(grid.res, [&](int i, int j, int k) { w.phi(i, j, k) = float(water.sdf(grid.cell_center(i, j, k))); });
+  return w;
+}
 
 double AnalyticWater::sdf(const Vec3f& p) const {
   double s = kInf;

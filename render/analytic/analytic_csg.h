@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 #include "render/geometry/scene_geometry.h"
+#include "render/scene/render_frame.h"
 #include "sim/core/vec.h"
 
 namespace bubbles::render {
@@ -22,6 +23,10 @@ struct AnalyticWater {
   /// over the parts for a union (what gets sampled into the level set).
   double sdf(const Vec3f& p) const;
 };
+
+/// The level set of `water` on `grid`: its sdf at every cell centre (what a still scene
+/// or a test hands the renderer, with `water` as the exact reference).
+WaterLevelSet sample_water_level_set(const AnalyticWater& water, const GridDesc& grid);
 
 /// First hit of the exact CSG, in the same conventions as SceneGeometry::intersect
 /// (kind, t, normal out of the water).

@@ -20,11 +20,9 @@ BenchScene make_bench_scene(const BenchSceneOptions& o) {
   s.box_max = g.cell_center(g.res.x - 1, g.res.y - 1, g.res.z - 1);
 
   // Water: the plane's signed distance at cell centres (exact under trilinear interpolation).
-  s.frame.water.grid = g;
-  s.frame.water.phi = Array3f(g.res, 0.0f);
-  parallel_for_3d(g.res, [&](int i, int j, int k) { s.frame.water.phi(i, j, k) = g.cell_center(i, j, k).y - s.surface_y; });
   s.water.has_plane = true;
   s.water.below_y = s.surface_y;
+  s.frame.water = sample_water_level_set(s.water, g);
 
   s.above.eye = {0.5f, 1.15f, 1.55f};
   s.above.target = {0.5f, 0.45f, 0.45f};

@@ -85,13 +85,7 @@ nlohmann::json run_render_csg(const ValidateOptions& o) {
   // Level set: the sphere's sdf at the cell centres of res^3 cells over [0, 1]^3.
   const AnalyticWater water = csg_water();
   RenderFrame frame;
-  frame.water.grid.res = Vec3i(res, res, res);
-  frame.water.grid.dx = 1.0f / float(res);
-  frame.water.phi.resize(frame.water.grid.res);
-  parallel_for(int64_t(res) * res, [&](int64_t jk) {
-    const int j = int(jk % res), k = int(jk / res);
-    for (int i = 0; i < res; ++i) frame.water.phi(i, j, k) = float(water.sdf(frame.water.grid.cell_center(i, j, k)));
-  });
+  frame.water = sample_water_level_set(water, GridDesc{Vec3i(res, res, res), 1.0f / float(res), Vec3f(0.0f)});
   frame.bubbles = csg_bubbles();
 
   Stopwatch scene_watch;

@@ -11,15 +11,7 @@ namespace bubbles::render::testing {
 
 /// phi = water.sdf at the cell centres of a res^3 grid over [0, 1]^3 (dx = 1/res).
 inline WaterLevelSet sample_water(const AnalyticWater& water, int res) {
-  WaterLevelSet w;
-  w.grid.res = Vec3i(res, res, res);
-  w.grid.dx = 1.0f / float(res);
-  w.grid.origin = Vec3f(0.0f);
-  w.phi.resize(w.grid.res);
-  for (int k = 0; k < res; ++k)
-    for (int j = 0; j < res; ++j)
-      for (int i = 0; i < res; ++i) w.phi(i, j, k) = float(water.sdf(w.grid.cell_center(i, j, k)));
-  return w;
+  return sample_water_level_set(water, GridDesc{Vec3i(res, res, res), 1.0f / float(res), Vec3f(0.0f)});
 }
 
 /// Uniform unit direction.

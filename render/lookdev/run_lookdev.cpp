@@ -15,14 +15,6 @@
 namespace bubbles::render {
 namespace {
 
-// Environment settings are equal field by field (an Environment is rebuilt otherwise).
-bool same_environment(const EnvironmentSettings& a, const EnvironmentSettings& b) {
-  return a.kind == b.kind && a.color == b.color && a.hdr_path == b.hdr_path && a.intensity == b.intensity &&
-         a.rotation_deg == b.rotation_deg && a.sky_zenith == b.sky_zenith && a.sky_horizon == b.sky_horizon &&
-         a.ground == b.ground && a.sun_direction == b.sun_direction &&
-         a.sun_angular_radius_deg == b.sun_angular_radius_deg && a.sun_radiance == b.sun_radiance;
-}
-
 // Two variants differ only in exposure (which acts after rendering): the radiance is the same.
 bool differ_only_in_exposure(const LookdevVariant& a, const LookdevVariant& b) {
   if (a.size() != b.size()) return false;
@@ -85,7 +77,7 @@ LookdevResult run_lookdev(const RenderFrame& frame, const RenderSettings& base, 
       result.build_seconds += w.seconds();
     }
     // Step: the environment rebuilt only when its settings change.
-    if (!env || !same_environment(s.environment, env_settings)) {
+    if (!env || !(s.environment == env_settings)) {
       Stopwatch w;
       env.reset();
       env.emplace(s.environment);

@@ -36,6 +36,8 @@ struct EnvironmentSettings {
   Vec3f sun_direction{0.3f, 0.8f, 0.5f};   ///< towards the sun (normalised on use)
   float sun_angular_radius_deg = 2.0f;     ///< 0: no sun disk
   Vec3f sun_radiance{40.0f, 38.0f, 34.0f};
+  /// Every field equal (lookdev rebuilds an Environment only when this is false).
+  bool operator==(const EnvironmentSettings&) const = default;
 };
 
 /// Optional one-sided parallelogram emitter: corner + s*edge_u + t*edge_v, s,t in [0,1],

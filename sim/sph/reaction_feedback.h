@@ -35,30 +35,30 @@ struct ReactionFeedback {
   Vec3f own_mass;   ///< M_a = rho dx^3 / sum_f w_f^2 (kg): water mass an impulse at x moves, per axis
 };
 
+/// Sums over the 8 corners of `st` (in its corner order, double): sum_f w_f J_f into *sum
+/// and sum_f w_f^2 into *w2, w_f the trilinear weights.
+inline void corner_feedback(const CornerStencil& st, const double* J, double* sum, double* w2) {
+  const double wx[2] = {double(1.0f - st.f[0]), double(st.f[0])}, wy[2] = {double(1.0f - st.f[1]), double(st.f[1])},
+               wz[2] = {double(1.0f - st.f[2]), double(st.f[2])};
+  double s = 0, q = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double w = wx[corner & 1] * wy[(corner >> 1) & 1] * wz[corner >> 2];
+    s += w * J[st.idx[corner]];
+    q += w * w;
+  }
+  *sum = s;
+  *w2 = q;
+}
+
 /// Trilinear sample of face impulses (N s) of axis a at world point x, returned as a
 /// velocity change (m/s) for water of density rho, plus the own-impulse mass (see file).
 /// The clamping matches TrilinearStencil, so weights are those of sample_face.
 inline void sample_face_feedback(const GridDesc& g, const std::vector<double>& J, int a, Vec3f x, double inv_mass,
                                  float& du, float& own_mass) {
-  const Vec3i n = g.face_res(a);
   Vec3f c = g.to_cell_space(x);
   c[a] += 0.5f;
-  float f[3];
-  int lo[3], hi[3];
-  for (int d = 0; d < 3; ++d) {
-    f[d] = std::fmin(std::fmax(c[d], 0.0f), float(n[d] - 1));
-    lo[d] = std::min(int(f[d]), std::max(n[d] - 2, 0));
-    hi[d] = std::min(lo[d] + 1, n[d] - 1);
-    f[d] -= float(lo[d]);
-  }
   double sum = 0, w2 = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    const int i = corner & 1 ? hi[0] : lo[0], j = corner & 2 ? hi[1] : lo[1], k = corner & 4 ? hi[2] : lo[2];
-    const double w = double(corner & 1 ? f[0] : 1.0f - f[0]) * double(corner & 2 ? f[1] : 1.0f - f[1]) *
-                     double(corner & 4 ? f[2] : 1.0f - f[2]);
-    sum += w * J[(size_t(k) * size_t(n.y) + size_t(j)) * size_t(n.x) + size_t(i)];
-    w2 += w * w;
-  }
+  corner_feedback(corner_stencil(g.face_res(a), c), J.data(), &sum, &w2);
   du = float(sum * inv_mass);
   own_mass = float(1.0 / (inv_mass * std::max(w2, 1e-12)));
 }
@@ -90,20 +90,11 @@ inline Vec3f sample_velocity_with_feedback(const GridDesc& g, const MacVelocity&
     Vec3f c = c0;
     c[a] += 0.5f;
     const CornerStencil st = corner_stencil(n, c);  // = TrilinearStencil's clamps, no libm calls
-    const float* f = st.f;
-    const size_t* idx = st.idx;
     out[a] = st.value(comp.data());
     if (J == nullptr) continue;
     // Feedback: the double weights of sample_face_feedback, in its corner order.
-    const double* jf = J[a]->data();
-    const double wx[2] = {double(1.0f - f[0]), double(f[0])}, wy[2] = {double(1.0f - f[1]), double(f[1])},
-                 wz[2] = {double(1.0f - f[2]), double(f[2])};
     double sum = 0, w2 = 0;
-    for (int corner = 0; corner < 8; ++corner) {
-      const double w = wx[corner & 1] * wy[(corner >> 1) & 1] * wz[corner >> 2];
-      sum += w * jf[idx[corner]];
-      w2 += w * w;
-    }
+    corner_feedback(st, J[a]->data(), &sum, &w2);
     (*du)[a] = float(sum * inv_mass);
     (*inv_own_mass)[a] = float(inv_mass * std::max(w2, 1e-12));
   }

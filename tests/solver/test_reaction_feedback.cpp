@@ -45,6 +45,41 @@ TEST(ReactionFeedback, IsTheInterpolatedVelocityChangeOfTheAccumulatedImpulses) 
   }
 }
 
+TEST(ReactionFeedback, FusedVelocitySampleGivesTheSameFeedbackAndVelocityBitwise) {
+  // Oracle: sample_velocity and sample_reaction_feedback, the separate samplers the fused
+  // one (one stencil per axis) must reproduce exactly, at points inside and outside the grid.
+  const GridDesc g = grid8();
+  ReactionAccumulator acc(g, nullptr);
+  Pcg32 rng(12, 3);
+  std::vector<float> x, y, z;
+  std::vector<Vec3f> f;
+  for (int n = 0; n < 20; ++n) {
+    x.push_back(rng.uniform(0.01f, 0.07f));
+    y.push_back(rng.uniform(0.01f, 0.07f));
+    z.push_back(rng.uniform(0.01f, 0.07f));
+    f.push_back(Vec3f(rng.uniform(-1e-4f, 1e-4f), rng.uniform(-1e-4f, 1e-4f), rng.uniform(-1e-4f, 1e-4f)));
+  }
+  acc.add_impulses(x, y, z, f, 1.0f);
+  MacVelocity u;
+  u.resize(g);
+  for (int a = 0; a < 3; ++a)
+    for (size_t i = 0; i < u[a].count(); ++i) u[a].data()[i] = rng.uniform(-1.0f, 1.0f);
+  const double inv_mass = 1.0 / (998.0 * double(g.dx) * g.dx * g.dx);
+  const std::vector<double>* J[3] = {&acc.face_impulse(0), &acc.face_impulse(1), &acc.face_impulse(2)};
+  for (int n = 0; n < 200; ++n) {
+    const Vec3f p(rng.uniform(-0.01f, 0.09f), rng.uniform(-0.01f, 0.09f), rng.uniform(-0.01f, 0.09f));
+    Vec3f du, inv_own;
+    const Vec3f v = sample_velocity_with_feedback(g, u, J, inv_mass, p, &du, &inv_own);
+    const Vec3f want_v = sample_velocity(g, u, p);
+    const ReactionFeedback fb = sample_reaction_feedback(acc, p, 998.0f);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(v[a], want_v[a]) << n << " axis " << a;
+      EXPECT_EQ(du[a], fb.du[a]) << n << " axis " << a;
+      EXPECT_NEAR(1.0f / inv_own[a], fb.own_mass[a], 1e-6f * fb.own_mass[a]) << n << " axis " << a;
+    }
+  }
+}
+
 TEST(ReactionFeedback, OwnMassIsWhatAnImpulseHereMovesItself) {
   // An impulse J spread from x and sampled back at x changes du by J / M(x): M is
   // rho dx^3 / sum w^2, between rho dx^3 (x on a face) and 8 rho dx^3 (x at the centre of

@@ -25,6 +25,7 @@ PACKAGES=(
   libgtest-dev googletest libbenchmark-dev
   gnuplot-nox
   libembree-dev libopenexr-dev libstb-dev
+  libvulkan-dev glslc mesa-vulkan-drivers
 )
 
 BUILD_DIR="${BUBBLES_BUILD_DIR:-build}"

@@ -1,6 +1,9 @@
 # The simulation library, one static library per family so a change in one family
 # rebuilds only its dependants. `bubbles_sim` bundles them for the app.
 add_subdirectory(core)
+if(BUBBLES_ENABLE_VULKAN)
+  add_subdirectory(vulkan)
+endif()
 add_subdirectory(backend)
 add_subdirectory(grid)
 add_subdirectory(levelset)

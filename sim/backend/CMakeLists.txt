@@ -1,1 +1,6 @@
-bubbles_library(bubbles_backend SOURCES backend.cpp DEPS bubbles_core)
+if(BUBBLES_ENABLE_VULKAN)
+  bubbles_library(bubbles_backend SOURCES backend.cpp DEPS bubbles_core bubbles_vulkan)
+  target_compile_definitions(bubbles_backend PUBLIC BUBBLES_HAVE_VULKAN=1)
+else()
+  bubbles_library(bubbles_backend SOURCES backend.cpp DEPS bubbles_core)
+endif()

@@ -1,0 +1,4 @@
+# The Vulkan compute runtime and the kernels' host wrappers (issue 6). Built when
+# BUBBLES_ENABLE_VULKAN is on; shaders come from bubbles_spirv (shaders/CMakeLists.txt).
+bubbles_library(bubbles_vulkan SOURCES vulkan_context.cpp vector_ops.cpp
+  DEPS bubbles_core bubbles_spirv Vulkan::Vulkan)

@@ -1,0 +1,4 @@
+# Vulkan backend tests: they run on any Vulkan device (lavapipe in CI) and skip with the
+# reason where none exists.
+bubbles_test(vulkan_runtime_test LABELS unit SOURCES runtime_test.cpp
+  DEPS bubbles_vulkan bubbles_backend bubbles_core)

@@ -5,8 +5,8 @@
 /// boundary). Included by every .comp file and by sim/vulkan/ and the kernel wrappers.
 ///
 /// Rules that keep GLSL's std430 layout and C++'s layout identical:
-///   - push-constant and storage structs hold only 4-byte scalars (int, uint, float) and
-///     structs of them: std430 then packs them exactly as C++ does (no vec3 padding);
+///   - push-constant and storage structs hold only 4-byte scalars (int, uint, float),
+///     arrays of them and structs of them: std430 then packs them exactly as C++ does (no vec3 padding);
 ///   - every struct has a BUBBLES_*_BYTES constant (the assert macros take no trailing
 ///     semicolon: GLSL refuses an empty declaration); C++ static_asserts sizeof against it,
 ///     and tests/vulkan's layout probe reads every field back from a shader;
@@ -58,6 +58,17 @@ struct GpuGrid {
 BUBBLES_GPU_ASSERT_SIZE(GpuGrid, BUBBLES_GPU_GRID_BYTES)
 BUBBLES_GPU_ASSERT_OFFSET(GpuGrid, dx, 12)
 BUBBLES_GPU_ASSERT_OFFSET(GpuGrid, oz, 24)
+
+/// Domain walls for shaders, in the order -x, +x, -y, +y, -z, +z; values are WallType
+/// (0 Closed, 1 Open, 2 NoSlip; sim/grid/mac_grid.h).
+struct GpuWalls {
+  int type[6];
+};
+#define BUBBLES_GPU_WALLS_BYTES 24
+BUBBLES_GPU_ASSERT_SIZE(GpuWalls, BUBBLES_GPU_WALLS_BYTES)
+#define BUBBLES_WALL_CLOSED 0
+#define BUBBLES_WALL_OPEN 1
+#define BUBBLES_WALL_NOSLIP 2
 
 /// Elementwise kernels over n elements (the CG vector operations): y = a x + b y etc.
 struct GpuVectorOp {

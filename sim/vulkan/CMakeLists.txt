@@ -2,3 +2,11 @@
 # BUBBLES_ENABLE_VULKAN is on; shaders come from bubbles_spirv (shaders/CMakeLists.txt).
 bubbles_library(bubbles_vulkan SOURCES vulkan_context.cpp vector_ops.cpp
   DEPS bubbles_core bubbles_spirv Vulkan::Vulkan)
+
+# Kernel families, one folder each (grid, pressure, levelset, sph), each its own library
+# bubbles_vulkan_<family> with its shaders in shaders/<family>/.
+foreach(family grid pressure levelset sph)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
+    add_subdirectory(${family})
+  endif()
+endforeach()

@@ -2,3 +2,9 @@
 # reason where none exists.
 bubbles_test(vulkan_runtime_test LABELS unit SOURCES runtime_test.cpp
   DEPS bubbles_vulkan bubbles_backend bubbles_core)
+
+foreach(family grid pressure levelset sph)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
+    add_subdirectory(${family})
+  endif()
+endforeach()

@@ -13,6 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BUBBLES_ENABLE_VULKAN "Vulkan compute backend (shaders/, sim/vulkan/)" ON)
 option(BUBBLES_ENABLE_EMBREE "Embree renderer (render/)" ON)
+set(BUBBLES_VULKAN_FAMILIES "grid;pressure;levelset;sph" CACHE STRING
+    "Vulkan kernel families built (sim/vulkan/<family>); the step runs the others on the host")
 option(BUBBLES_ENABLE_OPENVDB "OpenVDB caches" ON)
 option(BUBBLES_ENABLE_OSMESA "OSMesa headless preview" OFF)
 option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)

@@ -50,7 +50,9 @@ void write_run_json(const std::string& dir, const nlohmann::json& j) {
 
 void run_simulation(const RunOptions& o) {
   // Step 1: inputs (all InputError, exit 2, before anything is written).
-  const std::string backend = backend_name(resolve_backend(o.device));  // the one dispatch point
+  const Backend backend_kind = resolve_backend(o.device);  // the one dispatch point
+  const std::string backend = backend_name(backend_kind);
+  const std::string device = backend_device_name(backend_kind);
   const Scene scene = o.scene_path.empty() ? builtin_default_scene() : load_scene_file(o.scene_path);
   const FrameRange range = o.frames.value_or(FrameRange{1, scene.output.frames});
   const bool write_cache = scene.output.write_vdb;
@@ -59,7 +61,8 @@ void run_simulation(const RunOptions& o) {
   std::optional<render::Environment> env;
   if (write_images) env.emplace(scene.render.environment);
 
-  std::printf("scene: %s (%s)\nbackend: %s\n", scene.name.c_str(), scene.source_file.c_str(), backend.c_str());
+  std::printf("scene: %s (%s)\nbackend: %s (%s)\n", scene.name.c_str(), scene.source_file.c_str(), backend.c_str(),
+              device.c_str());
   std::fflush(stdout);
 
   // Step 2: the output folder.
@@ -80,6 +83,7 @@ void run_simulation(const RunOptions& o) {
       {"scene_hash", scene.hash},
       {"version", o.version},
       {"backend", backend},
+      {"device", device},
       {"device_requested", o.device},
       {"seed", scene.seed},
       {"frames", {{"first", range.first}, {"last", range.last}, {"fps", scene.output.fps}}},
@@ -96,10 +100,9 @@ void run_simulation(const RunOptions& o) {
   // not cached.
   Progress progress(stdout, Progress::style_for(stdout, o.quiet), range.last);
   try {
-    Simulation sim(scene);
+    Simulation sim(scene, backend_kind);
     for (int f = 1; f <= range.last; ++f) {
       FrameStats fs = sim.advance_frame();
-      fs.backend = backend;
       if (write_cache && f >= range.first) {
         Stopwatch w;
         write_surface_vdb(cache_dir + "/" + frame_file_name(fs.frame), sim.grid(), sim.phi(),

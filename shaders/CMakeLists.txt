@@ -2,7 +2,12 @@
 # and embedded in bubbles_spirv (sim/vulkan/spirv_registry.h looks them up by <name>).
 # Shared declarations live in shaders/layout.h (and the family headers it includes),
 # which C++ includes too; glslc's depfiles make a header edit recompile its shaders.
-file(GLOB_RECURSE BUBBLES_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.comp)
+# Only the families being built (BUBBLES_VULKAN_FAMILIES) contribute shaders.
+file(GLOB BUBBLES_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.comp)
+foreach(family ${BUBBLES_VULKAN_FAMILIES})
+  file(GLOB family_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.comp)
+  list(APPEND BUBBLES_SHADER_SOURCES ${family_sources})
+endforeach()
 set(names "")
 set(spvs "")
 foreach(src ${BUBBLES_SHADER_SOURCES})

@@ -37,24 +37,48 @@ float lerp_exact(float a, float b, float t) {
   return r;
 }
 
+/// The corners and weights of a trilinear stencil at continuous index-space point c of an
+/// array of size n, clamped exactly as TrilinearStencil does (fmin/fmax, so a NaN
+/// coordinate clamps instead of reading out of bounds): lower corner lo, upper corner hi
+/// (lo + 1 except on a 1-wide axis), weights t of the upper corner.
+void trilinear_corners(ivec3 n, vec3 c, out ivec3 lo, out ivec3 hi, out vec3 t) {
+  const float fx = min(max(c.x, 0.0), float(n.x - 1)), fy = min(max(c.y, 0.0), float(n.y - 1)),
+              fz = min(max(c.z, 0.0), float(n.z - 1));
+  lo = ivec3(min(int(fx), max(n.x - 2, 0)), min(int(fy), max(n.y - 2, 0)), min(int(fz), max(n.z - 2, 0)));
+  hi = min(lo + 1, n - 1);
+  precise vec3 tt = vec3(fx, fy, fz) - vec3(lo);
+  t = tt;
+}
+
+/// Defines `void NAME(ivec3 n, ivec3 lo, ivec3 hi, out float v[8])`: the 8 stencil values
+/// of ARR at the corners trilinear_corners gave, x fastest (TrilinearStencil::v order).
+#define BUBBLES_DEFINE_STENCIL_VALUES(NAME, ARR)                                                          \
+  void NAME(ivec3 n, ivec3 lo, ivec3 hi, out float v[8]) {                                                \
+    v[0] = ARR[array_index(n, ivec3(lo.x, lo.y, lo.z))], v[1] = ARR[array_index(n, ivec3(hi.x, lo.y, lo.z))]; \
+    v[2] = ARR[array_index(n, ivec3(lo.x, hi.y, lo.z))], v[3] = ARR[array_index(n, ivec3(hi.x, hi.y, lo.z))]; \
+    v[4] = ARR[array_index(n, ivec3(lo.x, lo.y, hi.z))], v[5] = ARR[array_index(n, ivec3(hi.x, lo.y, hi.z))]; \
+    v[6] = ARR[array_index(n, ivec3(lo.x, hi.y, hi.z))], v[7] = ARR[array_index(n, ivec3(hi.x, hi.y, hi.z))]; \
+  }
+
+/// The trilinear interpolation of stencil values v with weights t: along x, then y, then z
+/// (TrilinearStencil::value).
+float trilinear_value(float v[8], vec3 t) {
+  return lerp_exact(lerp_exact(lerp_exact(v[0], v[1], t.x), lerp_exact(v[2], v[3], t.x), t.y),
+                    lerp_exact(lerp_exact(v[4], v[5], t.x), lerp_exact(v[6], v[7], t.x), t.y), t.z);
+}
+
 /// Defines `float NAME(ivec3 n, vec3 c)`: the trilinear sample of the x-fastest float
-/// array ARR (size n) at continuous index-space point c, clamped to the array exactly as
-/// TrilinearStencil does (fmin/fmax, so a NaN coordinate clamps instead of reading out
-/// of bounds). GLSL cannot pass a buffer to a function, hence the macro.
-#define BUBBLES_DEFINE_TRILINEAR(NAME, ARR)                                                              \
-  float NAME(ivec3 n, vec3 c) {                                                                          \
-    const float fx = min(max(c.x, 0.0), float(n.x - 1)), fy = min(max(c.y, 0.0), float(n.y - 1)),       \
-                fz = min(max(c.z, 0.0), float(n.z - 1));                                                 \
-    const int i = min(int(fx), max(n.x - 2, 0)), j = min(int(fy), max(n.y - 2, 0)),                      \
-              k = min(int(fz), max(n.z - 2, 0));                                                         \
-    const int i1 = min(i + 1, n.x - 1), j1 = min(j + 1, n.y - 1), k1 = min(k + 1, n.z - 1);              \
-    precise const float tx = fx - float(i), ty = fy - float(j), tz = fz - float(k);                      \
-    const float v0 = ARR[array_index(n, ivec3(i, j, k))], v1 = ARR[array_index(n, ivec3(i1, j, k))];     \
-    const float v2 = ARR[array_index(n, ivec3(i, j1, k))], v3 = ARR[array_index(n, ivec3(i1, j1, k))];   \
-    const float v4 = ARR[array_index(n, ivec3(i, j, k1))], v5 = ARR[array_index(n, ivec3(i1, j, k1))];   \
-    const float v6 = ARR[array_index(n, ivec3(i, j1, k1))], v7 = ARR[array_index(n, ivec3(i1, j1, k1))]; \
-    return lerp_exact(lerp_exact(lerp_exact(v0, v1, tx), lerp_exact(v2, v3, tx), ty),                     \
-                      lerp_exact(lerp_exact(v4, v5, tx), lerp_exact(v6, v7, tx), ty), tz);                \
+/// array ARR (size n) at continuous index-space point c (sample_cell_space), plus
+/// NAME_values, its stencil reader. GLSL cannot pass a buffer to a function, hence the macro.
+#define BUBBLES_DEFINE_TRILINEAR(NAME, ARR)         \
+  BUBBLES_DEFINE_STENCIL_VALUES(NAME##_values, ARR) \
+  float NAME(ivec3 n, vec3 c) {                     \
+    ivec3 lo, hi;                                   \
+    vec3 t;                                         \
+    trilinear_corners(n, c, lo, hi, t);             \
+    float v[8];                                     \
+    NAME##_values(n, lo, hi, v);                    \
+    return trilinear_value(v, t);                   \
   }
 
 /// Defines `float NAME(GpuGrid g, vec3 p)`: velocity component A (0,1,2) at world point p

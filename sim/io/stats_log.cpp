@@ -7,7 +7,7 @@ namespace bubbles {
 nlohmann::json frame_stats_json(const FrameStats& s) {
   nlohmann::json seconds = nlohmann::json::object();
   for (const auto& [phase, sec] : s.seconds) seconds[phase] = sec;
-  return nlohmann::json{
+  nlohmann::json j{
       {"frame", s.frame},
       {"time", s.time},
       {"dt_min", s.dt_min},
@@ -31,6 +31,11 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
       {"backend", s.backend},
       {"seconds", seconds},
   };
+  if (s.backend != "cpu") {
+    j["device_phases"] = s.device_phases;
+    j["transfer_bytes"] = s.transfer_bytes;
+  }
+  return j;
 }
 
 StatsLog::StatsLog(const std::string& dir) : path_(dir + "/stats.jsonl") {

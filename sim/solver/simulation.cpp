@@ -17,13 +17,14 @@
 #include "sim/levelset/reinitialize.h"
 #include "sim/scene/memory_estimate.h"
 #include "sim/sph/bubble_system.h"
+#ifdef BUBBLES_HAVE_VULKAN
+#include "sim/solver/device_stepper.h"
+#endif
 
 namespace bubbles {
 namespace {
 
-/// Narrow band half-width (cells) kept by reinitialisation: the PLS band is 3 cells,
-/// MacCormack's stencil needs one more, and extrapolated velocities reach 4.
-constexpr int kBandCells = 5;
+constexpr int kBandCells = Simulation::kBandCells;
 /// Steps between PLS reseedings (Enright et al. 2002 reseed "periodically"; 20 is theirs).
 constexpr int kReseedEvery = 20;
 /// Speed (m/s) above which a run is declared exploded; nothing in a water scene at
@@ -76,8 +77,8 @@ std::vector<EscapedParticle> merge_escaped_per_cell(const GridDesc& g, const std
 
 }  // namespace
 
-Simulation::Simulation(const Scene& scene)
-    : scene_(scene), grid_(scene.domain.grid()) {
+Simulation::Simulation(const Scene& scene, Backend backend)
+    : scene_(scene), grid_(scene.domain.grid()), backend_(backend) {
   solids_.walls = scene_.domain.walls;
   solids_.solid.resize(grid_.res, 0);
   if (!scene_.obstacles.empty()) {
@@ -123,9 +124,33 @@ Simulation::Simulation(const Scene& scene)
     pls_->seed(phi_);
   }
   if (scene_.bubbles.enabled) bubbles_ = std::make_unique<BubbleSystem>(scene_.bubbles.system);
+  if (backend_ == Backend::Vulkan) {
+#ifdef BUBBLES_HAVE_VULKAN
+    device_ = std::make_unique<DeviceStepper>(*this);
+#else
+    throw InputError("", 0, "--device", "this build has no Vulkan backend", "auto|cpu");
+#endif
+  }
 }
 
 Simulation::~Simulation() = default;
+
+Simulation::DeviceUsage Simulation::take_device_usage() {
+  DeviceUsage u;
+#ifdef BUBBLES_HAVE_VULKAN
+  if (device_) {
+    u.phases = device_->take_device_phases();
+    u.transfer_bytes = device_->take_transfer_bytes();
+  }
+#endif
+  return u;
+}
+
+void Simulation::sync_to_host() {
+#ifdef BUBBLES_HAVE_VULKAN
+  if (device_) device_->sync_to_host(*this);
+#endif
+}
 
 const Array3f& Simulation::pressure() const { return projection_->pressure(); }
 
@@ -218,6 +243,14 @@ StepStats Simulation::step(double dt_in) {
   const float dt = float(dt_in);
   StepStats st;
   st.dt = dt_in;
+#ifdef BUBBLES_HAVE_VULKAN
+  if (device_) {
+    device_->step(*this, dt, st);  // checks finiteness on the device
+    time_ += dt_in;
+    ++steps_;
+    return st;
+  }
+#endif
   check_finite("velocity");
   if (bubbles_) {
     ScopedPhase p(phases_, "bubbles");
@@ -225,121 +258,160 @@ StepStats Simulation::step(double dt_in) {
   }
   {
     ScopedPhase p(phases_, "advect");
-    // Eq. (1), (u·∇)u term: the divergence-free, extrapolated velocity of the last step
-    // advects itself. This comes before the forces: advecting with u + g dt moves the
-    // velocity field downwards relative to the surface (which moves with the projected
-    // field) and pumps energy into surface waves (docs/design.md, "Step order").
-    // MacCormack reverts to semi-Lagrangian next to the surface, where its stencil would
-    // read extrapolated velocities: the free surface's air, or (two-phase) the other
-    // phase's extension.
-    if (two_phase()) advect_two_phase_velocity(dt);
-    else advect_velocity(grid_, vel_, dt, scene_.solver.advection, vel_, vel_tmp_, vel_scratch_, &phi_);
-    std::swap(vel_, vel_tmp_);
-    enforce_solid_velocity(grid_, solids_, vel_);
+    phase_advect(dt);
   }
   {
     ScopedPhase p(phases_, "forces");
-    apply_sources();
-    // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step.
-    // The momentum the hook adds is summed (double) with the densities its reactions were
-    // divided by, so the coupling's momentum balance can be checked (StepStats).
-    const double mass = double(grid_.cell_volume()) * scene_.solver.density;  // kg per face
-    for (int a = 0; a < 3; ++a) {
-      const float ga = scene_.gravity[a];
-      Array3f& u = vel_[a];
-      Array3f& ext = external_[a];
-      // One pass: each element is updated by exactly one chunk of the deterministic sum.
-      st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
-        const float e = ext[size_t(n)];
-        u[size_t(n)] += dt * (ga + e);
-        ext[size_t(n)] = 0.0f;
-        return mass * double(dt) * double(e);
-      });
-    }
+    phase_forces(dt, st);
   }
   if (viscosity_) {
     ScopedPhase p(phases_, "viscosity");
-    // Eq. (1), viscous term, implicit and in stress form (viscosity.h, eq. V1): before the
-    // projection, so the projected field is divergence-free.
-    const SolverSettings& sv = scene_.solver;
-    const bool tp = two_phase();
-    PhaseProperties m{sv.density, tp ? sv.air_density : sv.density, sv.viscosity, tp ? sv.air_viscosity : 0.0f};
-    compute_face_densities(grid_, phi_, m, face_density_);
-    cell_viscosity(grid_, phi_, m.liquid_viscosity, m.gas_viscosity, cell_mu_);
-    const ViscosityResult r = viscosity_->solve(grid_, solids_, cell_mu_, face_density_, dt, vel_);
-    if (!r.converged)
-      throw NumericalError("viscosity solve did not converge (residual " + std::to_string(r.residual) + " after " +
-                           std::to_string(r.iterations) + " iterations)");
-    st.viscosity_iterations = r.iterations;
+    phase_viscosity(dt, st);
   }
   {
     ScopedPhase p(phases_, "project");
-    // Eqs. (1)-(2): pressure projection; the free surface at phi = 0, or (two-phase) the
-    // density jump across it, with the surface-tension jump sigma kappa when enabled.
-    ProjectionSettings ps;
-    ps.density = scene_.solver.density;
-    ps.two_phase = two_phase();
-    ps.air_density = scene_.solver.air_density;
-    ps.surface_tension = scene_.solver.surface_tension;
-    ps.tolerance = scene_.solver.pressure_tolerance;
-    ps.max_iterations = scene_.solver.pressure_max_iterations;
-    const ProjectionResult r = projection_->project(grid_, solids_, phi_, dt, vel_, ps);
-    st.pressure_iterations = r.iterations;
-    st.pressure_residual = r.residual;
+    phase_project(dt, st);
   }
   {
     ScopedPhase p(phases_, "extrapolate");
-    // Two-phase velocity is solved everywhere: nothing to extrapolate.
-    if (!two_phase()) {
-      face_valid_ = projection_->face_valid();
-      extrapolate_velocity(vel_, face_valid_, scene_.solver.extrapolation_layers);
-    }
-    enforce_solid_velocity(grid_, solids_, vel_);
-    // Checked before the level set and its particles move with it.
-    check_finite("velocity");
+    phase_extrapolate();
   }
   {
     ScopedPhase p(phases_, "levelset");
-    // Beyond an open wall there is air: inflow there brings air into the domain.
-    const OpenBoundaryValue air{solids_.walls, kBandCells * grid_.dx};
-    advect_cell_field(grid_, vel_, dt, scene_.solver.advection, phi_, phi_tmp_, phi_scratch_, &air);
-    std::swap(phi_, phi_tmp_);
-    extrapolate_into_solids(solids_, phi_, kBandCells);
-    if (pls_) {
-      pls_->advect(vel_, dt);
-      pls_->correct(phi_);
-    }
+    phase_levelset(dt);
   }
   {
     ScopedPhase p(phases_, "reinit");
-    if ((steps_ + 1) % scene_.solver.reinit_every == 0) {
-      reinitialize(grid_, phi_, kBandCells);
-      extrapolate_into_solids(solids_, phi_, kBandCells);
-      if (pls_) pls_->correct(phi_);
-    }
-    if (pls_) {
-      pls_->adjust_radii(phi_);
-      if ((steps_ + 1) % kReseedEvery == 0) {
-        // Two-phase: particles escaped by more than 1.5 r_p are features below the
-        // grid's resolution; left in the set they re-imprint sub-cell blobs at every
-        // correction and roughen the interface (docs/design.md). They leave the set here
-        // (the bubbles issue turns escaped air into SPH bubbles through the same call).
-        // With bubbles on, the air ones among them become bubbles at the next step.
-        if (two_phase()) {
-          std::vector<EscapedParticle> gone = pls_->take_escaped(phi_, 0);
-          if (bubbles_ && scene_.bubbles.escaped_air)
-            for (EscapedParticle& e : gone)
-              if (e.sign > 0) escaped_air_.push_back(e);
-        }
-        pls_->reseed(phi_);
-      }
-    }
+    phase_reinit();
   }
   if (scene_.solver.volume_correction) correct_volume();
   check_finite("level set");
   time_ += dt_in;
   ++steps_;
   return st;
+}
+
+void Simulation::phase_advect(float dt) {
+  // Eq. (1), (u·∇)u term: the divergence-free, extrapolated velocity of the last step
+  // advects itself. This comes before the forces: advecting with u + g dt moves the
+  // velocity field downwards relative to the surface (which moves with the projected
+  // field) and pumps energy into surface waves (docs/design.md, "Step order").
+  // MacCormack reverts to semi-Lagrangian next to the surface, where its stencil would
+  // read extrapolated velocities: the free surface's air, or (two-phase) the other
+  // phase's extension.
+  if (two_phase()) advect_two_phase_velocity(dt);
+  else advect_velocity(grid_, vel_, dt, scene_.solver.advection, vel_, vel_tmp_, vel_scratch_, &phi_);
+  std::swap(vel_, vel_tmp_);
+  enforce_solid_velocity(grid_, solids_, vel_);
+}
+
+void Simulation::phase_forces(float dt, StepStats& st) {
+  apply_sources();
+  // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step.
+  // The momentum the hook adds is summed (double) with the densities its reactions were
+  // divided by, so the coupling's momentum balance can be checked (StepStats).
+  const double mass = double(grid_.cell_volume()) * scene_.solver.density;  // kg per face
+  for (int a = 0; a < 3; ++a) {
+    const float ga = scene_.gravity[a];
+    Array3f& u = vel_[a];
+    Array3f& ext = external_[a];
+    // One pass: each element is updated by exactly one chunk of the deterministic sum.
+    st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
+      const float e = ext[size_t(n)];
+      u[size_t(n)] += dt * (ga + e);
+      ext[size_t(n)] = 0.0f;
+      return mass * double(dt) * double(e);
+    });
+  }
+}
+
+void Simulation::phase_viscosity(float dt, StepStats& st) {
+  // Eq. (1), viscous term, implicit and in stress form (viscosity.h, eq. V1): before the
+  // projection, so the projected field is divergence-free.
+  const SolverSettings& sv = scene_.solver;
+  const bool tp = two_phase();
+  PhaseProperties m{sv.density, tp ? sv.air_density : sv.density, sv.viscosity, tp ? sv.air_viscosity : 0.0f};
+  compute_face_densities(grid_, phi_, m, face_density_);
+  cell_viscosity(grid_, phi_, m.liquid_viscosity, m.gas_viscosity, cell_mu_);
+  const ViscosityResult r = viscosity_->solve(grid_, solids_, cell_mu_, face_density_, dt, vel_);
+  if (!r.converged)
+    throw NumericalError("viscosity solve did not converge (residual " + std::to_string(r.residual) + " after " +
+                         std::to_string(r.iterations) + " iterations)");
+  st.viscosity_iterations = r.iterations;
+}
+
+ProjectionSettings Simulation::projection_settings() const {
+  ProjectionSettings ps;
+  ps.density = scene_.solver.density;
+  ps.two_phase = two_phase();
+  ps.air_density = scene_.solver.air_density;
+  ps.surface_tension = scene_.solver.surface_tension;
+  ps.tolerance = scene_.solver.pressure_tolerance;
+  ps.max_iterations = scene_.solver.pressure_max_iterations;
+  return ps;
+}
+
+void Simulation::phase_project(float dt, StepStats& st) {
+  // Eqs. (1)-(2): pressure projection; the free surface at phi = 0, or (two-phase) the
+  // density jump across it, with the surface-tension jump sigma kappa when enabled.
+  const ProjectionResult r = projection_->project(grid_, solids_, phi_, dt, vel_, projection_settings());
+  st.pressure_iterations = r.iterations;
+  st.pressure_residual = r.residual;
+}
+
+void Simulation::phase_extrapolate() {
+  // Two-phase velocity is solved everywhere: nothing to extrapolate.
+  if (!two_phase()) {
+    face_valid_ = projection_->face_valid();
+    extrapolate_velocity(vel_, face_valid_, scene_.solver.extrapolation_layers);
+  }
+  enforce_solid_velocity(grid_, solids_, vel_);
+  // Checked before the level set and its particles move with it.
+  check_finite("velocity");
+}
+
+void Simulation::phase_levelset(float dt) {
+  // Beyond an open wall there is air: inflow there brings air into the domain.
+  const OpenBoundaryValue air = open_boundary_air();
+  advect_cell_field(grid_, vel_, dt, scene_.solver.advection, phi_, phi_tmp_, phi_scratch_, &air);
+  std::swap(phi_, phi_tmp_);
+  extrapolate_into_solids(solids_, phi_, kBandCells);
+  if (pls_) {
+    pls_->advect(vel_, dt);
+    pls_->correct(phi_);
+  }
+}
+
+OpenBoundaryValue Simulation::open_boundary_air() const { return OpenBoundaryValue{solids_.walls, kBandCells * grid_.dx}; }
+
+bool Simulation::reinit_due() const { return (steps_ + 1) % scene_.solver.reinit_every == 0; }
+bool Simulation::reseed_due() const { return (steps_ + 1) % kReseedEvery == 0; }
+
+void Simulation::phase_reinit() {
+  if (reinit_due()) {
+    reinitialize(grid_, phi_, kBandCells);
+    extrapolate_into_solids(solids_, phi_, kBandCells);
+    if (pls_) pls_->correct(phi_);
+  }
+  if (pls_) {
+    pls_->adjust_radii(phi_);
+    if (reseed_due()) phase_reseed();
+  }
+}
+
+void Simulation::phase_reseed() {
+  // Two-phase: particles escaped by more than 1.5 r_p are features below the
+  // grid's resolution; left in the set they re-imprint sub-cell blobs at every
+  // correction and roughen the interface (docs/design.md). They leave the set here
+  // (the bubbles issue turns escaped air into SPH bubbles through the same call).
+  // With bubbles on, the air ones among them become bubbles at the next step.
+  if (two_phase()) {
+    std::vector<EscapedParticle> gone = pls_->take_escaped(phi_, 0);
+    if (bubbles_ && scene_.bubbles.escaped_air)
+      for (EscapedParticle& e : gone)
+        if (e.sign > 0) escaped_air_.push_back(e);
+  }
+  pls_->reseed(phi_);
 }
 
 void Simulation::advance_bubbles(float dt, StepStats& st) {
@@ -404,7 +476,15 @@ FrameStats Simulation::advance_frame() {
   Stopwatch total;
   const double frame_end = double(frame_ + 1) / double(scene_.output.fps);
   fs.dt_min = 1e30;
-  double speed = max_speed();  // one pass per step serves both the CFL and the blow-up check
+  // One pass per step serves both the CFL and the blow-up check (on the device when the
+  // state lives there: one scalar comes back).
+  auto current_speed = [&] {
+#ifdef BUBBLES_HAVE_VULKAN
+    if (device_) return device_->max_speed(*this);
+#endif
+    return max_speed();
+  };
+  double speed = current_speed();
   while (time_ < frame_end - 1e-9) {
     double dt = stable_dt_for(speed);
     const double remaining = frame_end - time_;
@@ -415,6 +495,7 @@ FrameStats Simulation::advance_frame() {
     try {
       st = step(dt);
     } catch (const NumericalError& e) {
+      sync_to_host();
       std::ostringstream s;
       s << "frame " << frame_ + 1 << ", step " << steps_ + 1 << " (t = " << time_ << " s): " << e.what();
       throw NumericalError(s.str());
@@ -433,7 +514,7 @@ FrameStats Simulation::advance_frame() {
     fs.bubbles_refused += st.bubbles_refused;
     fs.bubbles_neighbor_capped += st.bubbles_neighbor_capped;
     fs.bubbles_slip_capped += st.bubbles_slip_capped;
-    speed = max_speed();
+    speed = current_speed();
     if (speed > kExplodedSpeed) {
       std::ostringstream s;
       s << "velocity exploded (max |u| = " << speed << " m/s) in frame " << frame_ + 1 << " at step " << steps_
@@ -442,6 +523,13 @@ FrameStats Simulation::advance_frame() {
     }
   }
   ++frame_;
+  sync_to_host();  // output (and the frame's statistics below) read the host copies
+  fs.backend = backend_name(backend_);
+  if (backend_ != Backend::Cpu) {
+    DeviceUsage u = take_device_usage();
+    fs.device_phases = std::move(u.phases);
+    fs.transfer_bytes = u.transfer_bytes;
+  }
   fs.frame = frame_;
   fs.time = time_;
   fs.water_volume = water_volume();

@@ -4,9 +4,12 @@
 #include <array>
 #include <memory>
 #include <string>
+#include "sim/backend/backend.h"
 #include "sim/core/array3.h"
 #include "sim/core/timer.h"
 #include "sim/grid/mac_grid.h"
+#include "sim/grid/advection.h"
+#include "sim/grid/pressure_projection.h"
 #include "sim/levelset/particle_level_set.h"
 #include "sim/scene/scene.h"
 
@@ -16,6 +19,7 @@ class PressureProjection;
 class ParticleLevelSet;
 class ViscositySolver;
 class BubbleSystem;
+class DeviceStepper;
 
 /// What one grid step did.
 struct StepStats {
@@ -30,6 +34,9 @@ struct StepStats {
   int bubbles_refused = 0;         ///< new bubbles refused by the cap
   int bubbles_neighbor_capped = 0; ///< bubble-substeps whose SPH sums hit bubbles.max_neighbors
   int bubbles_slip_capped = 0;     ///< bubble-substeps whose slip hit bubbles.max_slip_speed
+  /// Vulkan backend: bytes copied between host and device in this step (0 on the CPU
+  /// backend, and 0 on the device once every phase of the scene runs there).
+  double transfer_bytes = 0;
   /// Momentum (N s, per axis) the force phase added to the water through
   /// external_acceleration(): sum over faces of rho_water dx^3 dt a_f (bubble reactions).
   std::array<double, 3> external_impulse{};
@@ -53,6 +60,10 @@ struct FrameStats {
   int bubbles_emitted = 0, bubbles_from_air = 0, bubbles_popped = 0, bubbles_refused = 0;  ///< frame totals
   int bubbles_neighbor_capped = 0, bubbles_slip_capped = 0;  ///< frame totals (safety caps, 0 normally)
   std::string backend = "cpu";
+  /// Vulkan backend: the step phases that ran on the device this frame, and the bytes
+  /// copied between host and device (per frame, output read-back included).
+  std::vector<std::string> device_phases;
+  double transfer_bytes = 0;
   PhaseTimes seconds;              ///< wall seconds per phase
 };
 
@@ -60,7 +71,10 @@ struct FrameStats {
 /// or two-phase (air solved too, variable density), per the scene's physics.model.
 class Simulation {
  public:
-  explicit Simulation(const Scene& scene);
+  /// `backend`: where the step's kernels run (resolve_backend() chose it). Vulkan keeps the
+  /// state on the device between steps (sim/solver/device_stepper.h) and copies it back
+  /// once per frame, so phi(), velocity() etc. are current after advance_frame().
+  explicit Simulation(const Scene& scene, Backend backend = Backend::Cpu);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -111,8 +125,39 @@ class Simulation {
   /// (two-phase, where the air moves too).
   double max_speed() const;
   bool two_phase() const { return scene_.solver.model == FluidModel::TwoPhase; }
+  /// The backend the steps run on.
+  Backend backend() const { return backend_; }
+  /// Brings the host copies (phi(), velocity(), particles, bubbles) up to date with the
+  /// device (a no-op on the CPU backend; advance_frame() calls it at every frame's end).
+  void sync_to_host();
+  /// Vulkan backend: the phases that ran on the device and the bytes copied between host
+  /// and device since the last call (advance_frame() takes them for its FrameStats).
+  struct DeviceUsage {
+    std::vector<std::string> phases;
+    double transfer_bytes = 0;
+  };
+  DeviceUsage take_device_usage();
+
+  /// Narrow band half-width (cells) kept by reinitialisation: the PLS band is 3 cells,
+  /// MacCormack's stencil needs one more, and extrapolated velocities reach 4.
+  static constexpr int kBandCells = 5;
 
  private:
+  friend class DeviceStepper;
+  // The phases of step(), in order (the device stepper runs them one by one, on the
+  // device where it can, else here with the fields copied back and forth).
+  void phase_advect(float dt);
+  void phase_forces(float dt, StepStats& st);
+  void phase_viscosity(float dt, StepStats& st);
+  void phase_project(float dt, StepStats& st);
+  void phase_extrapolate();
+  void phase_levelset(float dt);
+  void phase_reinit();
+  void phase_reseed();
+  ProjectionSettings projection_settings() const;
+  OpenBoundaryValue open_boundary_air() const;
+  bool reinit_due() const;
+  bool reseed_due() const;
   /// Two-phase velocity advection into vel_tmp_: each phase's faces are advected from a
   /// field holding that phase's velocity extended across the interface (docs/design.md).
   void advect_two_phase_velocity(float dt);
@@ -147,6 +192,8 @@ class Simulation {
   double time_ = 0;
   int frame_ = 0;
   int64_t steps_ = 0;
+  Backend backend_ = Backend::Cpu;
+  std::unique_ptr<DeviceStepper> device_;        // Vulkan backend only
 };
 
 }  // namespace bubbles

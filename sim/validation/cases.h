@@ -80,4 +80,7 @@ nlohmann::json run_zigzag(const ValidateOptions& o);
 /// options res, steps, layout interior|walls.
 nlohmann::json run_coupling_momentum(const ValidateOptions& o);
 
+/// cpu vs vulkan backend after K grid steps of a scene (issue 6); options scene, steps.
+nlohmann::json run_parity(const ValidateOptions& o);
+
 }  // namespace bubbles

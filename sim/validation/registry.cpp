@@ -28,6 +28,8 @@ const std::vector<ValidationCase>& validation_cases() {
        &run_zigzag},
       {"coupling-momentum", "Bubble momentum + grid exchange over 100 grid steps, gravity off: relative change",
        {"res", "steps", "layout"}, &run_coupling_momentum},
+      {"parity", "The same scene stepped on the cpu and vulkan backends: max relative difference per field",
+       {"scene", "steps"}, &run_parity},
   };
   return cases;
 }

@@ -5,7 +5,7 @@ bubbles_library(bubbles_vulkan SOURCES vulkan_context.cpp vector_ops.cpp
 
 # Kernel families, one folder each (grid, pressure, levelset, sph), each its own library
 # bubbles_vulkan_<family> with its shaders in shaders/<family>/.
-foreach(family grid pressure levelset sph)
+foreach(family ${BUBBLES_VULKAN_FAMILIES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

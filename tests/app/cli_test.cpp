@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include "sim/io/vdb_cache.h"
@@ -25,9 +26,11 @@ struct Result {
 
 // Runs `bubbles ARGS` with DIR as working folder; stdout/stderr go to files, so stdout
 // is not a terminal (plain progress lines).
-Result run_bubbles(const TestDir& dir, const std::string& args) {
+/// Runs the binary in dir with args; `env` (e.g. "VAR=value") is set for it alone.
+Result run_bubbles(const TestDir& dir, const std::string& args, const std::string& env = "") {
   const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.path().string() + "' && '" BUBBLES_EXE "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const std::string cmd = "cd '" + dir.path().string() + "' && " + (env.empty() ? "" : "env " + env + " ") + "'" BUBBLES_EXE
+                          "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -134,13 +137,38 @@ TEST(Cli, MissingSceneFileExitsTwoNamingIt) {
   EXPECT_TRUE(contains(r.err, "no_such_scene.toml")) << r.err;
 }
 
-TEST(Cli, VulkanDeviceExitsTwoBeforeWritingAnything) {
+TEST(Cli, VulkanWithoutADeviceExitsTwoBeforeWritingAnything) {
   TestDir dir;
-  const Result r = run_bubbles(dir, "run --device vulkan -o out");
+  // Point the Vulkan loader at a driver list that does not exist: no device at all.
+  const Result r = run_bubbles(dir, "run --device vulkan -o out",
+                               "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "Vulkan")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--device")) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   EXPECT_EQ(run_bubbles(dir, "run --device quantum -o out").exit_code, 2);
+}
+
+TEST(Cli, VulkanDeviceRunsTheSceneAndRecordsTheBackend) {
+  TestDir dir;
+  write_text(dir / "tiny.toml", kTinyScene);
+  const Result r = run_bubbles(dir, "run tiny.toml --device vulkan -o out --quiet");
+  if (r.exit_code == 2 && contains(r.err, "no Vulkan device")) GTEST_SKIP() << "no Vulkan device: " << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "backend: vulkan")) << r.out;
+  const nlohmann::json run = nlohmann::json::parse(read_all(dir / "out/run.json"));
+  EXPECT_EQ(run["backend"], "vulkan");
+  EXPECT_FALSE(run["device"].get<std::string>().empty());
+  std::istringstream stats(read_all(dir / "out/stats.jsonl"));
+  std::string line;
+  int frames = 0;
+  while (std::getline(stats, line)) {
+    const nlohmann::json f = nlohmann::json::parse(line);
+    EXPECT_EQ(f["backend"], "vulkan");
+    EXPECT_TRUE(f.contains("device_phases") && f.contains("transfer_bytes")) << line;
+    ++frames;
+  }
+  EXPECT_GT(frames, 0);
 }
 
 TEST(Cli, BadFrameRangeExitsTwoNamingTheFlag) {

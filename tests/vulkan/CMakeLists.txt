@@ -3,7 +3,7 @@
 bubbles_test(vulkan_runtime_test LABELS unit SOURCES runtime_test.cpp
   DEPS bubbles_vulkan bubbles_backend bubbles_core)
 
-foreach(family grid pressure levelset sph)
+foreach(family ${BUBBLES_VULKAN_FAMILIES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

@@ -1,0 +1,356 @@
+#include "sim/solver/device_stepper.h"
+
+#include <cmath>
+#include <limits>
+
+#include "sim/core/error.h"
+#include "sim/core/timer.h"
+#include "sim/grid/extrapolation.h"
+#include "sim/levelset/level_set.h"
+#include "sim/solver/simulation.h"
+#include "sim/sph/bubble_system.h"
+#include "sim/vulkan/device_grid.h"
+#include "sim/vulkan/vulkan_context.h"
+#ifdef BUBBLES_VK_GRID
+#include "sim/vulkan/grid/grid_kernels.h"
+#endif
+#ifdef BUBBLES_VK_PRESSURE
+#include "sim/vulkan/pressure/device_projection.h"
+#endif
+#ifdef BUBBLES_VK_LEVELSET
+#include "sim/vulkan/levelset/levelset_kernels.h"
+#endif
+
+namespace bubbles {
+namespace {
+
+/// State groups with a host and a device copy.
+enum Group : unsigned {
+  kVel = 1u << 0,        // Simulation::vel_
+  kPhi = 1u << 1,        // Simulation::phi_
+  kExt = 1u << 2,        // Simulation::external_
+  kFaceValid = 1u << 3,  // Simulation::face_valid_ / the projection's valid faces
+  kPls = 1u << 4,        // the particle level set's particles
+  kAll = (1u << 5) - 1
+};
+
+}  // namespace
+
+struct DeviceStepper::Impl {
+  std::unique_ptr<gpu::Context> ctx;
+  std::unique_ptr<gpu::Stream> stream;
+  GridDesc grid;
+  gpu::DeviceMac vel, vel_tmp, vel_scratch, ext;
+  gpu::DeviceField phi, phi_tmp, phi_scratch;
+  gpu::DeviceSolids solids;
+  std::array<gpu::DeviceMask, 3> face_valid;
+  gpu::Buffer scalars;  // small results read back: 8 doubles
+  gpu::Buffer counts;   // small integer results read back: 4 uint32
+#ifdef BUBBLES_VK_GRID
+  std::unique_ptr<gpu::GridKernels> grid_kernels;
+#endif
+#ifdef BUBBLES_VK_PRESSURE
+  std::unique_ptr<gpu::DeviceProjection> projection;
+#endif
+#ifdef BUBBLES_VK_LEVELSET
+  std::unique_ptr<gpu::DeviceReinitializer> reinit;
+  std::unique_ptr<gpu::DeviceParticleLevelSet> pls;
+#endif
+  unsigned host_stale = 0;     // groups whose newest copy is on the device
+  unsigned device_stale = kAll;  // groups whose newest copy is on the host
+  double bytes = 0;
+  std::vector<std::string> device_phases;
+
+  /// Makes the host copy of `groups` current.
+  void need_host(Simulation& sim, unsigned groups) {
+    const unsigned g = groups & host_stale;
+    if (!g) return;
+    if (g & kVel) bytes += download_mac(vel, sim.vel_);
+    if (g & kPhi) bytes += download_field(phi, sim.phi_);
+    if (g & kExt) bytes += download_mac(ext, sim.external_);
+    if (g & kFaceValid) {
+      for (int a = 0; a < 3; ++a) {
+        gpu::download_mask(face_valid[size_t(a)], sim.face_valid_[size_t(a)]);
+        bytes += double(face_valid[size_t(a)].count()) * 4;
+      }
+    }
+#ifdef BUBBLES_VK_LEVELSET
+    if ((g & kPls) && pls && sim.pls_) {
+      pls->download(*sim.pls_);
+      bytes += double(sim.pls_->size()) * 24;
+    }
+#endif
+    host_stale &= ~g;
+  }
+  /// Makes the device copy of `groups` current.
+  void need_device(Simulation& sim, unsigned groups) {
+    const unsigned g = groups & device_stale;
+    if (!g) return;
+    if (g & kVel) bytes += upload_mac(vel, sim.vel_);
+    if (g & kPhi) bytes += upload_field(phi, sim.phi_);
+    if (g & kExt) bytes += upload_mac(ext, sim.external_);
+    if (g & kFaceValid) {
+      for (int a = 0; a < 3; ++a) {
+        face_valid[size_t(a)] = gpu::upload_mask(*ctx, sim.face_valid_[size_t(a)], grid.face_res(a));
+        bytes += double(face_valid[size_t(a)].count()) * 4;
+      }
+    }
+#ifdef BUBBLES_VK_LEVELSET
+    if ((g & kPls) && pls && sim.pls_) {
+      pls->upload(*sim.pls_);
+      bytes += double(sim.pls_->size()) * 24;
+    }
+#endif
+    device_stale &= ~g;
+  }
+  /// A host phase reads and writes `groups` on the host.
+  template <class F>
+  void on_host(Simulation& sim, unsigned reads, unsigned writes, F&& f) {
+    need_host(sim, reads | writes);
+    f();
+    device_stale |= writes;
+  }
+  /// A device phase: `record` records into the stream; submitted at the phase's end so
+  /// the phase timings are the device's.
+  template <class F>
+  void on_device(Simulation& sim, const char* name, unsigned reads, unsigned writes, F&& record) {
+    need_device(sim, reads | writes);
+    record(*stream);
+    stream->submit();
+    host_stale |= writes;
+    if (device_phases.empty() || device_phases.back() != name) {
+      bool seen = false;
+      for (const std::string& p : device_phases) seen = seen || p == name;
+      if (!seen) device_phases.emplace_back(name);
+    }
+  }
+
+  static double upload_mac(gpu::DeviceMac& d, const MacVelocity& h) {
+    d.upload(h);
+    return double(h[0].count() + h[1].count() + h[2].count()) * 4;
+  }
+  static double download_mac(const gpu::DeviceMac& d, MacVelocity& h) {
+    d.download(h);
+    return double(h[0].count() + h[1].count() + h[2].count()) * 4;
+  }
+  static double upload_field(gpu::DeviceField& d, const Array3f& h) {
+    d.upload(h);
+    return double(h.count()) * 4;
+  }
+  static double download_field(const gpu::DeviceField& d, Array3f& h) {
+    d.download(h);
+    return double(h.count()) * 4;
+  }
+  uint32_t read_count() {
+    uint32_t v = 0;
+    counts.download(&v, sizeof v);
+    return v;
+  }
+  double read_double(int slot) {
+    double v = 0;
+    scalars.download(&v, sizeof v, size_t(slot) * sizeof(double));
+    return v;
+  }
+};
+
+DeviceStepper::DeviceStepper(Simulation& sim) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.ctx = gpu::Context::create(/*allow_cpu=*/true);
+  m.stream = std::make_unique<gpu::Stream>(*m.ctx);
+  m.grid = sim.grid_;
+  gpu::Context& c = *m.ctx;
+  m.vel = gpu::DeviceMac(c, m.grid);
+  m.vel_tmp = gpu::DeviceMac(c, m.grid);
+  m.vel_scratch = gpu::DeviceMac(c, m.grid);
+  m.ext = gpu::DeviceMac(c, m.grid);
+  m.phi = gpu::DeviceField(c, m.grid.res);
+  m.phi_tmp = gpu::DeviceField(c, m.grid.res);
+  m.phi_scratch = gpu::DeviceField(c, m.grid.res);
+  m.solids = gpu::DeviceSolids(c, m.grid, sim.solids_);
+  for (int a = 0; a < 3; ++a) m.face_valid[size_t(a)] = gpu::DeviceMask(c, m.grid.face_res(a));
+  m.scalars = gpu::Buffer(c, 8 * sizeof(double));
+  m.counts = gpu::Buffer(c, 4 * sizeof(uint32_t));
+#ifdef BUBBLES_VK_GRID
+  m.grid_kernels = std::make_unique<gpu::GridKernels>(c, m.grid);
+#endif
+#ifdef BUBBLES_VK_PRESSURE
+  m.projection = std::make_unique<gpu::DeviceProjection>(c, m.grid);
+#endif
+#ifdef BUBBLES_VK_LEVELSET
+  m.reinit = std::make_unique<gpu::DeviceReinitializer>(c, m.grid);
+  if (sim.pls_) m.pls = std::make_unique<gpu::DeviceParticleLevelSet>(c, *sim.pls_);
+#endif
+}
+
+DeviceStepper::~DeviceStepper() = default;
+
+std::string DeviceStepper::device_name() const { return impl_->ctx->info().name; }
+
+std::vector<std::string> DeviceStepper::take_device_phases() { return std::exchange(impl_->device_phases, {}); }
+
+double DeviceStepper::take_transfer_bytes() { return std::exchange(impl_->bytes, 0.0); }
+
+void DeviceStepper::sync_to_host(Simulation& sim) { impl_->need_host(sim, kAll); }
+
+double DeviceStepper::max_speed(Simulation& sim) {
+  Impl& m = *impl_;
+#ifdef BUBBLES_VK_GRID
+  if (!(m.device_stale & (kVel | kPhi))) {
+    const float near = sim.two_phase() ? std::numeric_limits<float>::infinity() : m.grid.dx;
+    m.on_device(sim, "max_speed", kVel | kPhi, 0, [&](gpu::Stream& s) {
+      m.grid_kernels->max_speed(s, m.vel, m.phi, near, m.scalars);
+    });
+    return m.read_double(0);
+  }
+#endif
+  m.need_host(sim, kVel | kPhi);
+  return sim.max_speed();
+}
+
+void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
+  Impl& m = *impl_;
+  const Scene& scene = sim.scene_;
+  [[maybe_unused]] const bool free_surface = !sim.two_phase();
+  [[maybe_unused]] const int band = Simulation::kBandCells;
+  PhaseTimes& phases = sim.phases_;
+  const double bytes_at_start = m.bytes;
+
+  if (sim.bubbles_) {
+    ScopedPhase p(phases, "bubbles");
+    // The SPH bubbles run on the host in this build (their device kernels are issue 6's
+    // next step): they read u and phi and add their reactions to the external forces.
+    m.on_host(sim, kVel | kPhi | kPls, kExt | kPls, [&] { sim.advance_bubbles(dt, st); });
+  }
+  {
+    ScopedPhase p(phases, "advect");
+#ifdef BUBBLES_VK_GRID
+    if (free_surface) {
+      m.on_device(sim, "advect", kVel | kPhi, kVel, [&](gpu::Stream& s) {
+        m.grid_kernels->advect_velocity(s, m.vel, dt, scene.solver.advection, m.vel, m.vel_tmp, m.vel_scratch, &m.phi);
+        std::swap(m.vel, m.vel_tmp);
+        m.grid_kernels->enforce_solid_velocity(s, m.solids, m.vel);
+      });
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi, kVel, [&] { sim.phase_advect(dt); });
+  }
+  {
+    ScopedPhase p(phases, "forces");
+    bool sources_active = false;
+    for (const Source& s : scene.sources) sources_active = sources_active || (float(sim.time_) >= s.start && float(sim.time_) < s.end);
+#ifdef BUBBLES_VK_GRID
+    if (true) {
+      // Sources stamp analytic shapes into phi and u: on the host (rare, and only while a
+      // source is active), then gravity and the reactions on the device.
+      if (sources_active) m.on_host(sim, kVel | kPhi, kVel | kPhi, [&] { sim.apply_sources(); });
+      const double mass = double(m.grid.cell_volume()) * scene.solver.density;
+      m.on_device(sim, "forces", kVel | kExt, kVel | kExt, [&](gpu::Stream& s) {
+        m.grid_kernels->apply_forces(s, m.vel, m.ext, scene.gravity, dt, mass, m.scalars);
+      });
+      for (int a = 0; a < 3; ++a) st.external_impulse[size_t(a)] = m.read_double(a);
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi | kExt, kVel | kPhi | kExt, [&] { sim.phase_forces(dt, st); });
+  }
+  if (sim.viscosity_) {
+    ScopedPhase p(phases, "viscosity");
+    m.on_host(sim, kVel | kPhi, kVel, [&] { sim.phase_viscosity(dt, st); });
+  }
+  [[maybe_unused]] bool projected_on_device = false;
+  {
+    ScopedPhase p(phases, "project");
+    [[maybe_unused]] const ProjectionSettings ps = sim.projection_settings();
+#ifdef BUBBLES_VK_PRESSURE
+    if (!ps.two_phase && ps.surface_tension == 0.0f) {
+      ProjectionResult r;
+      m.on_device(sim, "project", kVel | kPhi, kVel | kFaceValid, [&](gpu::Stream& s) {
+        r = m.projection->project(s, m.solids, m.phi, dt, m.vel, ps);
+        for (int a = 0; a < 3; ++a) s.copy(m.projection->face_valid()[size_t(a)].buf, m.face_valid[size_t(a)].buf);
+      });
+      st.pressure_iterations = r.iterations;
+      st.pressure_residual = r.residual;
+      projected_on_device = true;
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi, kVel, [&] { sim.phase_project(dt, st); });
+  }
+  {
+    ScopedPhase p(phases, "extrapolate");
+#ifdef BUBBLES_VK_GRID
+    if (free_surface) {
+      // The valid faces come from the projection that ran: the device's, or the host's.
+      if (!projected_on_device) {
+        sim.face_valid_ = sim.projection_->face_valid();
+        m.device_stale |= kFaceValid;
+      }
+      m.on_device(sim, "extrapolate", kVel | kFaceValid, kVel | kFaceValid, [&](gpu::Stream& s) {
+        m.grid_kernels->extrapolate_velocity(s, m.vel, m.face_valid, scene.solver.extrapolation_layers);
+        m.grid_kernels->enforce_solid_velocity(s, m.solids, m.vel);
+        m.grid_kernels->count_nonfinite(s, m.vel, m.counts);
+      });
+      // Checked before the level set and its particles move with it (as on the host).
+      if (m.read_count() != 0) throw NumericalError("non-finite velocity");
+    } else
+#endif
+      m.on_host(sim, kVel, kVel | kFaceValid, [&] { sim.phase_extrapolate(); });
+  }
+  {
+    ScopedPhase p(phases, "levelset");
+#ifdef BUBBLES_VK_GRID
+    if (true) {
+      const OpenBoundaryValue air = sim.open_boundary_air();
+      m.on_device(sim, "levelset", kVel | kPhi, kPhi, [&](gpu::Stream& s) {
+        m.grid_kernels->advect_cell_field(s, m.vel, dt, scene.solver.advection, m.phi, m.phi_tmp, m.phi_scratch, &air);
+        std::swap(m.phi, m.phi_tmp);
+        m.grid_kernels->extrapolate_into_solids(s, m.solids, m.phi, band);
+      });
+      if (sim.pls_) {
+#ifdef BUBBLES_VK_LEVELSET
+        m.on_device(sim, "pls", kVel | kPhi | kPls, kPhi | kPls, [&](gpu::Stream& s) {
+          m.pls->advect(s, m.vel, dt);
+          m.pls->correct(s, m.phi);
+        });
+#else
+        m.on_host(sim, kVel | kPhi | kPls, kPhi | kPls, [&] {
+          sim.pls_->advect(sim.vel_, dt);
+          sim.pls_->correct(sim.phi_);
+        });
+#endif
+      }
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi | kPls, kPhi | kPls, [&] { sim.phase_levelset(dt); });
+  }
+  {
+    ScopedPhase p(phases, "reinit");
+#if defined(BUBBLES_VK_LEVELSET) && defined(BUBBLES_VK_GRID)
+    if (true) {
+      if (sim.reinit_due()) {
+        m.on_device(sim, "reinit", kPhi | kPls, kPhi, [&](gpu::Stream& s) {
+          m.reinit->reinitialize(s, m.phi, band);
+          m.grid_kernels->extrapolate_into_solids(s, m.solids, m.phi, band);
+          if (m.pls) m.pls->correct(s, m.phi);
+        });
+      }
+      if (sim.pls_) {
+        m.on_device(sim, "reinit", kPhi | kPls, kPls, [&](gpu::Stream& s) { m.pls->adjust_radii(s, m.phi); });
+        // Reseeding draws random numbers in the CPU's order: on the host, every 20 steps.
+        if (sim.reseed_due()) m.on_host(sim, kPhi | kPls, kPls, [&] { sim.phase_reseed(); });
+      }
+    } else
+#endif
+      m.on_host(sim, kPhi | kPls, kPhi | kPls, [&] { sim.phase_reinit(); });
+  }
+  if (scene.solver.volume_correction) m.on_host(sim, kPhi, kPhi, [&] { sim.correct_volume(); });
+  // The level set's finiteness: on whichever side holds the current copy.
+#ifdef BUBBLES_VK_GRID
+  if (m.host_stale & kPhi) {
+    m.on_device(sim, "check", kPhi, 0, [&](gpu::Stream& s) { m.grid_kernels->count_nonfinite(s, m.phi, m.counts); });
+    if (m.read_count() != 0) throw NumericalError("non-finite level set");
+  } else
+#endif
+    sim.check_finite("level set");
+  st.transfer_bytes = m.bytes - bytes_at_start;
+}
+
+}  // namespace bubbles

@@ -14,6 +14,17 @@ target_link_libraries(bubbles_cli PUBLIC bubbles_cli_args bubbles_sim nlohmann_j
                       bubbles_render_lookdev bubbles_render_validation bubbles_render_bench
                       PRIVATE bubbles_warnings)
 
+if(BUBBLES_ENABLE_VULKAN)
+  # `bench kernels` times every kernel family that is built.
+  foreach(family ${BUBBLES_VULKAN_FAMILIES})
+    if(TARGET bubbles_vulkan_${family})
+      target_link_libraries(bubbles_cli PRIVATE bubbles_vulkan_${family})
+      string(TOUPPER ${family} F)
+      target_compile_definitions(bubbles_cli PRIVATE BUBBLES_VK_${F}=1)
+    endif()
+  endforeach()
+endif()
+
 add_executable(bubbles main.cpp)
 target_link_libraries(bubbles PRIVATE bubbles_cli CLI11::CLI11 bubbles_warnings)
 target_compile_definitions(bubbles PRIVATE BUBBLES_VERSION="${PROJECT_VERSION}")

@@ -3,7 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <memory>
 #include <sstream>
+#include <thread>
+#include "sim/backend/backend.h"
 #include "sim/bench/projection_bench.h"
 #include "sim/bench/sph_bench.h"
 #include "sim/core/error.h"
@@ -119,6 +123,104 @@ std::string sph_bench_text(const nlohmann::json& r) {
     s += "\n";
   }
   return s;
+}
+
+}  // namespace bubbles
+
+// ---- bench kernels --------------------------------------------------------------------
+
+#ifdef BUBBLES_HAVE_VULKAN
+#include "sim/vulkan/kernel_bench.h"
+#include "sim/vulkan/vulkan_context.h"
+#ifdef BUBBLES_VK_GRID
+#include "sim/vulkan/grid/grid_bench.h"
+#endif
+#ifdef BUBBLES_VK_PRESSURE
+#include "sim/vulkan/pressure/pressure_bench.h"
+#endif
+#ifdef BUBBLES_VK_LEVELSET
+#include "sim/vulkan/levelset/levelset_bench.h"
+#endif
+#ifdef BUBBLES_VK_SPH
+#include "sim/vulkan/sph/sph_bubble_bench.h"
+#include "sim/vulkan/sph/sph_pair_bench.h"
+#endif
+#endif
+
+namespace bubbles {
+
+nlohmann::json run_kernel_benchmark(const std::string& device, const std::vector<std::string>& families, int repeats,
+                                    bool large) {
+#ifndef BUBBLES_HAVE_VULKAN
+  (void)device, (void)families, (void)repeats, (void)large;
+  throw InputError("", 0, "bench kernels", "this build has no Vulkan backend (BUBBLES_ENABLE_VULKAN=OFF)");
+#else
+  if (device != "cpu" && device != "vulkan")
+    throw InputError("", 0, "--device", "unknown device '" + device + "'", "cpu|vulkan");
+  std::unique_ptr<gpu::Context> ctx;
+  std::string device_name = "host CPU (" + std::to_string(std::thread::hardware_concurrency()) + " threads)";
+  if (device == "vulkan") {
+    resolve_backend("vulkan");  // exit 2 with the reason when there is no device
+    ctx = gpu::Context::create(/*allow_cpu=*/true);
+    device_name = ctx->info().name + " [" + gpu::device_kind_name(ctx->info().kind) + "]";
+  }
+  using Bench = std::vector<gpu::KernelTiming> (*)(gpu::Context*, const gpu::KernelBenchOptions&);
+  const std::vector<std::pair<std::string, Bench>> built = {
+#ifdef BUBBLES_VK_GRID
+      {"grid", &gpu::bench_grid_kernels},
+#endif
+#ifdef BUBBLES_VK_PRESSURE
+      {"pressure", &gpu::bench_pressure_kernels},
+#endif
+#ifdef BUBBLES_VK_LEVELSET
+      {"levelset", &gpu::bench_levelset_kernels},
+#endif
+#ifdef BUBBLES_VK_SPH
+      {"sph", &gpu::bench_sph_pair_kernels},
+      {"sph", &gpu::bench_sph_bubble_kernels},
+#endif
+  };
+  std::string names;
+  for (const auto& [name, fn] : built) names += (names.empty() ? "" : "|") + name;
+  for (const std::string& f : families) {
+    bool found = false;
+    for (const auto& [name, fn] : built) found = found || name == f;
+    if (!found) throw InputError("", 0, "--families", "no kernel family '" + f + "' in this build", names);
+  }
+  gpu::KernelBenchOptions opts;
+  opts.repeats = repeats;
+  opts.large = large;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& [name, fn] : built) {
+    if (!families.empty() && std::find(families.begin(), families.end(), name) == families.end()) continue;
+    for (const gpu::KernelTiming& t : fn(ctx.get(), opts)) {
+      rows.push_back({{"family", t.family},
+                      {"kernel", t.kernel},
+                      {"size", t.size},
+                      {"seconds", t.seconds},
+                      {"bytes", t.bytes},
+                      {"gb_per_s", t.seconds > 0 ? t.bytes / t.seconds * 1e-9 : 0.0},
+                      {"repeats", t.repeats}});
+    }
+  }
+  return {{"benchmark", "kernels"}, {"device", device}, {"device_name", device_name}, {"large", large},
+          {"repeats", repeats}, {"kernels", rows}};
+#endif
+}
+
+std::string kernel_bench_text(const nlohmann::json& r) {
+  std::ostringstream s;
+  s << "device: " << r.at("device").get<std::string>() << " (" << r.at("device_name").get<std::string>() << ")\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %-34s %-16s %12s %9s\n", "family", "kernel", "size", "ms/call", "GB/s");
+  s << line;
+  for (const nlohmann::json& k : r.at("kernels")) {
+    std::snprintf(line, sizeof line, "%-9s %-34s %-16s %12.3f %9.2f\n", k.at("family").get<std::string>().c_str(),
+                  k.at("kernel").get<std::string>().c_str(), k.at("size").get<std::string>().c_str(),
+                  k.at("seconds").get<double>() * 1e3, k.at("gb_per_s").get<double>());
+    s << line;
+  }
+  return s.str();
 }
 
 }  // namespace bubbles

@@ -35,3 +35,17 @@ nlohmann::json run_sph_benchmark(const std::vector<size_t>& counts, int repeats,
 std::string sph_bench_text(const nlohmann::json& result);
 
 }  // namespace bubbles
+
+namespace bubbles {
+
+/// `bubbles bench kernels`: per-kernel time and achieved bandwidth of every Vulkan kernel
+/// family built (sim/vulkan/<family>/), on `device` ("cpu": the CPU functions the kernels
+/// mirror; "vulkan": the device kernels, lavapipe accepted), for the families named in
+/// `families` (empty: all built). `large` adds the 256x128x128 grid and 1M bubbles.
+nlohmann::json run_kernel_benchmark(const std::string& device, const std::vector<std::string>& families, int repeats,
+                                    bool large);
+
+/// The kernel benchmark's JSON as a table: family, kernel, size, ms per call, GB/s.
+std::string kernel_bench_text(const nlohmann::json& result);
+
+}  // namespace bubbles

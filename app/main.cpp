@@ -149,6 +149,19 @@ int cli_main(int argc, char** argv) {
   bench_render->add_flag("--no-frame", render_bench_no_frame, "skip the full frame");
   bench_render->add_flag("--no-voxel", render_bench_no_voxel, "skip the OpenVDB voxel baseline");
   bench_render->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
+  CLI::App* bench_kernels = bench->add_subcommand("kernels", "per-kernel time and bandwidth of the Vulkan kernel "
+                                                             "families, on the CPU path or the device");
+  std::string kernels_device = "vulkan", kernels_families;
+  int kernels_repeats = 5;
+  bool kernels_small = false;
+  bench_kernels->add_option("--device", kernels_device, "cpu (the CPU functions the kernels mirror) or vulkan")
+      ->capture_default_str();
+  bench_kernels->add_option("--families", kernels_families, "kernel families, comma-separated (default: all built)");
+  bench_kernels->add_option("--repeats", kernels_repeats, "timed calls per kernel (median)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_kernels->add_flag("--small", kernels_small, "only 128^3 and 100k bubbles (skip 256x128x128 and 1M)");
+  bench_kernels->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
 
   try {
     app.parse(argc, argv);
@@ -205,6 +218,16 @@ int cli_main(int argc, char** argv) {
         run_sph_benchmark(parse_bubble_counts(counts_text), sph_repeats, sph_substeps, per_cell);
     if (bench_json) std::cout << result.dump(2) << "\n";
     else std::cout << sph_bench_text(result);
+    return kExitOk;
+  }
+  if (bench_kernels->parsed()) {
+    std::vector<std::string> families;
+    std::stringstream list(kernels_families);
+    for (std::string f; std::getline(list, f, ',');)
+      if (!f.empty()) families.push_back(f);
+    const nlohmann::json result = run_kernel_benchmark(kernels_device, families, kernels_repeats, !kernels_small);
+    if (bench_json) std::cout << result.dump(2) << "\n";
+    else std::cout << kernel_bench_text(result);
     return kExitOk;
   }
   if (bench_render->parsed()) {

@@ -6,6 +6,9 @@
 #include <string>
 #include <CLI/CLI.hpp>
 #include "app/bench_command.h"
+#ifdef BUBBLES_HAVE_VULKAN
+#include "sim/vulkan/vulkan_check.h"
+#endif
 #include "app/cli_args.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
@@ -257,6 +260,13 @@ int main(int argc, char** argv) {
     std::cerr << "bubbles: numerical failure: " << e.what() << "\n"
               << "(every finished frame is on disk)\n";
     return bubbles::kExitFailure;
+#ifdef BUBBLES_HAVE_VULKAN
+  } catch (const bubbles::gpu::DeviceLostError& e) {
+    std::fflush(stdout);
+    std::cerr << "bubbles: the Vulkan device was lost: " << e.what() << "\n"
+              << "(every finished frame is on disk; rerun with --device cpu to continue without the device)\n";
+    return bubbles::kExitFailure;
+#endif
   } catch (const bubbles::WriteError& e) {
     std::fflush(stdout);
     std::cerr << "bubbles: write failed: " << e.what() << "\n";

@@ -1,6 +1,7 @@
 #include "sim/vulkan/vulkan_context.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
@@ -197,6 +198,7 @@ std::unique_ptr<Context> Context::create(bool allow_cpu) {
   check(vkCreateCommandPool(c->device_, &pi, nullptr, &c->pool_), "vkCreateCommandPool");
   auto fi = vk_struct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
   check(vkCreateFence(c->device_, &fi, nullptr, &c->fence_), "vkCreateFence");
+  if (const char* e = std::getenv("BUBBLES_VULKAN_LOSE_DEVICE_AFTER")) c->lose_after_ = std::atoll(e);
   return c;
 }
 
@@ -234,10 +236,18 @@ void Context::end_one_shot(VkCommandBuffer cb) {
   auto si = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cb;
-  check(vkResetFences(device_, 1, &fence_), "vkResetFences");
-  check(vkQueueSubmit(queue_, 1, &si, fence_), "vkQueueSubmit");
-  check(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  submit_and_wait(si, fence_);
   vkFreeCommandBuffers(device_, pool_, 1, &cb);
+}
+
+void Context::submit_and_wait(const VkSubmitInfo& si, VkFence fence) {
+  if (lose_after_ >= 0 && submits_ >= lose_after_)
+    throw DeviceLostError("vkQueueSubmit failed: VK_ERROR_DEVICE_LOST (injected: BUBBLES_VULKAN_LOSE_DEVICE_AFTER)",
+                          VK_ERROR_DEVICE_LOST);
+  ++submits_;
+  check(vkResetFences(device_, 1, &fence), "vkResetFences");
+  check(vkQueueSubmit(queue_, 1, &si, fence), "vkQueueSubmit");
+  check(vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -564,9 +574,7 @@ void Stream::submit() {
   auto si = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cb_;
-  check(vkResetFences(ctx_.device(), 1, &fence_), "vkResetFences");
-  check(vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
-  check(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  ctx_.submit_and_wait(si, fence_);
   for (VkDescriptorPool p : pools_) check(vkResetDescriptorPool(ctx_.device(), p, 0), "vkResetDescriptorPool");
   pool_ = 0;
   pending_ = 0;

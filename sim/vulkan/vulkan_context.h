@@ -76,6 +76,11 @@ class Context {
   }
   VkCommandBuffer begin_one_shot();
   void end_one_shot(VkCommandBuffer cb);
+  /// Submits `si` to the queue and waits on `fence` (every submission goes through here).
+  /// Fault injection for tests: with BUBBLES_VULKAN_LOSE_DEVICE_AFTER=N in the
+  /// environment, submission N+1 and every later one throw DeviceLostError, as a driver
+  /// reset would.
+  void submit_and_wait(const VkSubmitInfo& si, VkFence fence);
 
  private:
   Context() = default;
@@ -87,6 +92,7 @@ class Context {
   VkFence fence_ = VK_NULL_HANDLE;
   uint32_t queue_family_ = 0;
   bool float64_ = false;
+  long long submits_ = 0, lose_after_ = -1;  // fault injection (submit_and_wait)
   VkPhysicalDeviceLimits limits_{};
   VkPhysicalDeviceMemoryProperties memory_{};
   DeviceInfo info_;

@@ -149,6 +149,42 @@ TEST(Cli, VulkanWithoutADeviceExitsTwoBeforeWritingAnything) {
   EXPECT_EQ(run_bubbles(dir, "run --device quantum -o out").exit_code, 2);
 }
 
+// A lost device (injected: the loader's real driver, told to fail its Nth submission)
+// ends the run with exit 1 and a message naming the loss; every frame finished before
+// stays on disk, whole, and run.json says the run failed. The submission count per
+// frame is not fixed, so N doubles until some run fails after writing a frame.
+TEST(Cli, LostVulkanDeviceEndsTheRunKeepingTheFinishedFrames) {
+  TestDir probe;
+  write_text(probe / "tiny.toml", kTinyScene);
+  const Result ok = run_bubbles(probe, "run tiny.toml --device vulkan -o out --quiet");
+  if (ok.exit_code == 2 && contains(ok.err, "no Vulkan device")) GTEST_SKIP() << "no Vulkan device: " << ok.err;
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  bool seen_partial = false;
+  for (int n = 1; n < (1 << 20) && !seen_partial; n *= 2) {
+    TestDir dir;
+    write_text(dir / "tiny.toml", kTinyScene);
+    const Result r = run_bubbles(dir, "run tiny.toml --device vulkan -o out --quiet",
+                                 "BUBBLES_VULKAN_LOSE_DEVICE_AFTER=" + std::to_string(n));
+    if (r.exit_code == 0) break;  // n is past the run's last submission
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_TRUE(contains(r.err, "device was lost")) << r.err;
+    if (!std::filesystem::exists(dir / "out/run.json")) continue;  // lost before the first write
+    const nlohmann::json run = nlohmann::json::parse(read_all(dir / "out/run.json"));
+    EXPECT_EQ(run.at("status"), "failed");
+    const int written = run.at("frames").at("written").get<int>();
+    if (written == 0) continue;
+    seen_partial = true;
+    for (int f = 1; f <= written; ++f) {
+      char name[32];
+      std::snprintf(name, sizeof name, "out/cache/%04d.vdb", f);
+      EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+    }
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path() / "out"))
+      EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  EXPECT_TRUE(seen_partial) << "no injected loss fell after the first frame";
+}
+
 TEST(Cli, VulkanDeviceRunsTheSceneAndRecordsTheBackend) {
   TestDir dir;
   write_text(dir / "tiny.toml", kTinyScene);

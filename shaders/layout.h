@@ -100,5 +100,6 @@ BUBBLES_GPU_ASSERT_OFFSET(GpuLayoutProbe, f, 40)
 #include "layout/pressure.h"
 #include "layout/levelset.h"
 #include "layout/sph.h"
+#include "layout/sph_bubble.h"
 
 #endif

@@ -1,9 +1,95 @@
 #ifndef BUBBLES_SHADERS_LAYOUT_LEVELSET_H
 #define BUBBLES_SHADERS_LAYOUT_LEVELSET_H
 /// Host/device layout of the levelset kernels (included by shaders/layout.h; same rules).
+/// Wrappers: sim/vulkan/levelset/ (reinitializer.h, device_particle_level_set.h,
+/// prefix_scan.h, particle_binning.h).
 #ifdef __cplusplus
 namespace bubbles::gpu {
 #endif
+
+/// Elements one workgroup of the prefix scan covers (4 per thread of BUBBLES_LOCAL_1D).
+#define BUBBLES_SCAN_BLOCK 1024
+/// Key of a particle that takes no part in a binning (ParticleBinning).
+#define BUBBLES_BIN_NONE 0xffffffffu
+/// Local size of the plane kernels of the fast sweeping (x: along j', y: along k').
+#define BUBBLES_PLANE_LOCAL_X 32
+#define BUBBLES_PLANE_LOCAL_Y 8
+
+/// The prefix scan's passes (levelset_scan_block / levelset_scan_add): n elements;
+/// write_total: the block pass also writes out[n] = the total (single-block scans).
+struct GpuScanParams {
+  uint n;
+  uint write_total;
+  uint pad0, pad1;
+};
+#define BUBBLES_GPU_SCAN_PARAMS_BYTES 16
+BUBBLES_GPU_ASSERT_SIZE(GpuScanParams, BUBBLES_GPU_SCAN_PARAMS_BYTES)
+
+/// Binning passes: n keys, cells bins (count / scatter / sort over bins).
+struct GpuBinParams {
+  uint n;
+  uint cells;
+  uint pad0, pad1;
+};
+#define BUBBLES_GPU_BIN_PARAMS_BYTES 16
+BUBBLES_GPU_ASSERT_SIZE(GpuBinParams, BUBBLES_GPU_BIN_PARAMS_BYTES)
+
+/// Reinitialisation (sim/levelset/reinitialize.cpp). One hyperplane of one sweep:
+/// cells with i' + j' + k' == plane, where i' = i for dir_x > 0 else nx-1-i (same for
+/// j', k'); threads cover j' in [j0, j0+nj), k' in [k0, k0+nk). far = band_cells dx (m),
+/// h = dx (m), min_step = h / sqrt(D) (m), limit = min(far, 4 dx) (m, second order),
+/// round: the first-order round (0..3), -1 for the second-order round; a first-order
+/// round runs for a sign only where the previous round of that sign changed something
+/// (flags[8]: sign (0 neg, 1 pos) * 4 + round).
+struct GpuReinitParams {
+  GpuGrid grid;
+  int plane;
+  int dir_x, dir_y, dir_z;
+  int j0, k0, nj, nk;
+  int round;
+  int active_x, active_y, active_z;
+  float far;
+  float h;
+  float min_step;
+  float limit;
+};
+#define BUBBLES_GPU_REINIT_PARAMS_BYTES 96
+BUBBLES_GPU_ASSERT_SIZE(GpuReinitParams, BUBBLES_GPU_REINIT_PARAMS_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuReinitParams, plane, 32)
+BUBBLES_GPU_ASSERT_OFFSET(GpuReinitParams, round, 64)
+BUBBLES_GPU_ASSERT_OFFSET(GpuReinitParams, far, 80)
+
+/// Particle level set kernels (sim/levelset/particle_level_set.cpp): n particles;
+/// keep_* = 1 on active axes, 0 on inactive ones (advection); dt (s); r_min, r_max (m);
+/// factor: escape threshold in radii; sign: 0 both signs, else only that sign (+-1);
+/// flag: air_particles_correct (correct) / drop_particles_leaving_domain (advect).
+struct GpuPlsParams {
+  GpuGrid grid;
+  uint n;
+  int active_x, active_y, active_z;
+  float keep_x, keep_y, keep_z;
+  float dt;
+  float r_min, r_max;
+  float factor;
+  int sign;
+  int flag;
+  uint pad0, pad1, pad2;
+};
+#define BUBBLES_GPU_PLS_PARAMS_BYTES 96
+BUBBLES_GPU_ASSERT_SIZE(GpuPlsParams, BUBBLES_GPU_PLS_PARAMS_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, n, 32)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, dt, 60)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, flag, 80)
+
+/// One escaped particle as take_escaped returns it: world position (m), radius (m),
+/// sign (+-1).
+struct GpuEscapedParticle {
+  float x, y, z;
+  float radius;
+  int sign;
+};
+#define BUBBLES_GPU_ESCAPED_PARTICLE_BYTES 20
+BUBBLES_GPU_ASSERT_SIZE(GpuEscapedParticle, BUBBLES_GPU_ESCAPED_PARTICLE_BYTES)
 
 #ifdef __cplusplus
 }  // namespace bubbles::gpu

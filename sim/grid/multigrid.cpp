@@ -572,6 +572,16 @@ void MultigridPreconditioner::vcycle(size_t l) {
   for (int s = 0; s < settings_.sweeps; ++s) colour_pair(L.layout, black, red);
 }
 
+void MultigridPreconditioner::stage_smooth(int l, int colour) {
+  PoissonLevel& L = levels_[size_t(l)];
+  if (colour == 2) for_rows(L.layout, [&](int64_t r) { gs_first_red_row(L, r); });
+  else for_rows(L.layout, [&](int64_t r) { gs_row(L, colour, r); });
+}
+void MultigridPreconditioner::stage_residual(int l) { residual(levels_[size_t(l)]); }
+void MultigridPreconditioner::stage_restrict(int l) { restrict_residual(levels_[size_t(l)], levels_[size_t(l) + 1]); }
+void MultigridPreconditioner::stage_prolong(int l) { prolong_add(levels_[size_t(l)], levels_[size_t(l) + 1]); }
+void MultigridPreconditioner::stage_solve_coarsest() { solve_coarsest(); }
+
 template <class T>
 static void copy_rhs(PoissonLevel& F, const T* r) {
   const PaddedLayout& lay = F.layout;

@@ -151,6 +151,18 @@ class MultigridPreconditioner {
   /// Bytes the last apply() moved under the traffic model of docs/performance.md.
   double bytes_per_apply() const { return bytes_per_apply_; }
 
+  /// V-cycle stages on level l, on the level's own arrays (device parity tests,
+  /// tests/vulkan/pressure): one red-black colour pass (0 red, 1 black, 2 the first red
+  /// pass from x = 0), res = b - A x, coarse b = R res (l -> l+1), x_l += P x_{l+1}, and
+  /// the exact coarsest solve of the coarsest b into its x.
+  void stage_smooth(int l, int colour);
+  void stage_residual(int l);
+  void stage_restrict(int l);
+  void stage_prolong(int l);
+  void stage_solve_coarsest();
+  /// Level l for writing (tests set x and b before a stage).
+  PoissonLevel& level_mut(int l) { return levels_[size_t(l)]; }
+
  private:
   void vcycle(size_t l);
   void build_coarse_level(size_t l);

@@ -18,7 +18,8 @@
 #include "sim/vulkan/pressure/device_projection.h"
 #endif
 #ifdef BUBBLES_VK_LEVELSET
-#include "sim/vulkan/levelset/levelset_kernels.h"
+#include "sim/vulkan/levelset/device_particle_level_set.h"
+#include "sim/vulkan/levelset/device_reinitializer.h"
 #endif
 
 namespace bubbles {
@@ -180,6 +181,9 @@ DeviceStepper::DeviceStepper(Simulation& sim) : impl_(std::make_unique<Impl>()) 
   m.reinit = std::make_unique<gpu::DeviceReinitializer>(c, m.grid);
   if (sim.pls_) m.pls = std::make_unique<gpu::DeviceParticleLevelSet>(c, *sim.pls_);
 #endif
+  // The initial state goes up once here; the counter then measures the steps' traffic.
+  m.need_device(sim, kAll);
+  m.bytes = 0;
 }
 
 DeviceStepper::~DeviceStepper() = default;
@@ -190,7 +194,10 @@ std::vector<std::string> DeviceStepper::take_device_phases() { return std::excha
 
 double DeviceStepper::take_transfer_bytes() { return std::exchange(impl_->bytes, 0.0); }
 
-void DeviceStepper::sync_to_host(Simulation& sim) { impl_->need_host(sim, kAll); }
+void DeviceStepper::sync_to_host(Simulation& sim) {
+  // The valid-face masks are scratch of the step, not state anyone reads between steps.
+  impl_->need_host(sim, kAll & ~kFaceValid);
+}
 
 double DeviceStepper::max_speed(Simulation& sim) {
   Impl& m = *impl_;
@@ -219,7 +226,18 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
     ScopedPhase p(phases, "bubbles");
     // The SPH bubbles run on the host in this build (their device kernels are issue 6's
     // next step): they read u and phi and add their reactions to the external forces.
-    m.on_host(sim, kVel | kPhi | kPls, kExt | kPls, [&] { sim.advance_bubbles(dt, st); });
+    // The escaped air particles are found on the device where the particles live there
+    // (only the short list comes back); the bubbles then need u and phi on the host.
+#ifdef BUBBLES_VK_LEVELSET
+    if (sim.pls_ && m.pls && scene.bubbles.escaped_air && !sim.two_phase()) {
+      m.need_device(sim, kPhi | kPls);
+      sim.escaped_air_ = m.pls->take_escaped(*m.stream, m.phi, +1);
+      m.host_stale |= kPls;
+      m.bytes += double(sim.escaped_air_.size()) * sizeof(EscapedParticle);
+      m.on_host(sim, kVel | kPhi, kExt, [&] { sim.advance_bubbles_with_escaped(dt, st); });
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi | kPls, kExt | kPls, [&] { sim.advance_bubbles(dt, st); });
   }
   {
     ScopedPhase p(phases, "advect");

@@ -418,8 +418,12 @@ void Simulation::advance_bubbles(float dt, StepStats& st) {
   // Paper §3: escaped air particles of the particle level set inside water become
   // bubbles with their volume. Free surface: air particles never correct the level set,
   // so every escaped one is taken here; two-phase: those dropped at the last reseeding.
+  if (pls_ && scene_.bubbles.escaped_air && !two_phase()) escaped_air_ = pls_->take_escaped(phi_, +1);
+  advance_bubbles_with_escaped(dt, st);
+}
+
+void Simulation::advance_bubbles_with_escaped(float dt, StepStats& st) {
   if (pls_ && scene_.bubbles.escaped_air) {
-    if (!two_phase()) escaped_air_ = pls_->take_escaped(phi_, +1);
     // Air particles inside an active source were not entrained: the source overwrote
     // their air with water (apply_sources), so they are dropped, not turned into bubbles.
     const float t = float(time_);

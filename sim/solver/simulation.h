@@ -166,6 +166,8 @@ class Simulation {
   /// The bubble phase of step(): escaped air -> bubbles, then one BubbleSystem::advance
   /// whose reactions go into external_ for this step's force phase.
   void advance_bubbles(float dt, StepStats& st);
+  /// advance_bubbles after the escaped air particles were collected into escaped_air_.
+  void advance_bubbles_with_escaped(float dt, StepStats& st);
   /// stable_dt() for a known max speed (m/s).
   double stable_dt_for(double speed) const;
   void check_finite(const char* field) const;

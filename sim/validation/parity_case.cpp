@@ -58,7 +58,10 @@ nlohmann::json run_parity(const ValidateOptions& o) {
     gpu.step(dt);
     t_gpu += b.seconds();
   }
+  // What crossed the bus during the steps, before the final read-back for the comparison.
+  const Simulation::DeviceUsage usage = gpu.take_device_usage();
   gpu.sync_to_host();
+  const double readback = gpu.take_device_usage().transfer_bytes;
   nlohmann::json fields = nlohmann::json::object();
   auto report = [&](const char* name, const Diff& d, double scale, const char* scale_name) {
     fields[name] = {{"max_abs_diff", d.max_abs},
@@ -99,10 +102,11 @@ nlohmann::json run_parity(const ValidateOptions& o) {
   j["max_rel_diff"] = worst;
   j["bubbles_cpu"] = bubbles_cpu;
   j["bubbles_vulkan"] = bubbles_gpu;
-  // Which phases ran on the device, and what crossed the bus (the final read-back included).
-  const Simulation::DeviceUsage usage = gpu.take_device_usage();
+  // Which phases ran on the device; bytes copied host <-> device per step (the phases still
+  // on the host cause them) and by the one final read-back of the state.
   j["device_phases"] = usage.phases;
   j["transfer_bytes_per_step"] = usage.transfer_bytes / steps;
+  j["readback_bytes"] = readback;
   j["cpu_step_seconds"] = t_cpu / steps;
   j["vulkan_step_seconds"] = t_gpu / steps;
   j["seconds"] = watch.seconds();

@@ -1,0 +1,3 @@
+# Level set kernels on the device vs their CPU functions (issue 6).
+bubbles_test(vulkan_levelset_test LABELS unit SOURCES levelset_kernels_test.cpp
+  DEPS bubbles_vulkan_levelset bubbles_levelset bubbles_core)

@@ -1,4 +1,5 @@
 #include "sim/bench/projection_bench.h"
+#include "sim/grid/tank_scene.h"
 
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -69,36 +70,17 @@ std::string cpu_model_name() {
 
 namespace {
 
-/// The bench scene: a unit-height tank (dx = 1/res.y), water below a wavy surface at
-/// about half height, a sphere obstacle in the water, open top, all other walls closed.
-struct BenchTank {
-  GridDesc g;
-  SolidBoundary solids;
-  Array3f phi;
-  MacVelocity u;
+/// The bench scene: the shared tank (sim/grid/tank_scene.h), water below a wavy surface
+/// at about half height, a sphere obstacle in the water, open top.
+struct BenchTank : Tank {
   int64_t water_cells = 0;
 };
 
 BenchTank make_bench_tank(Vec3i res, float dt) {
   BenchTank t;
-  t.g.res = res;
-  t.g.dx = 1.0f / float(res.y);
-  t.solids.walls[size_t(wall_index(1, 1))] = WallType::Open;
-  t.solids.solid.resize(res, 0);
-  t.phi.resize(res);
-  const Vec3f ext = t.g.extent();
-  const Vec3f centre(0.5f * ext.x, 0.22f, 0.5f * ext.z);
-  for (int k = 0; k < res.z; ++k)
-    for (int j = 0; j < res.y; ++j)
-      for (int i = 0; i < res.x; ++i) {
-        const Vec3f p = t.g.cell_center(i, j, k);
-        const float surface = 0.5f + 0.05f * std::sin(6.0f * p.x) * std::cos(5.0f * p.z);
-        t.phi(i, j, k) = p.y - surface;
-        const bool solid = length(p - centre) < 0.12f;
-        t.solids.solid(i, j, k) = solid ? 1 : 0;
-        t.water_cells += (!solid && t.phi(i, j, k) < 0.0f) ? 1 : 0;
-      }
-  t.u.resize(t.g);
+  static_cast<Tank&>(t) =
+      make_tank(res, [](float x, float z) { return 0.5f + 0.05f * std::sin(6.0f * x) * std::cos(5.0f * z); }, true, true);
+  for (size_t n = 0; n < t.phi.count(); ++n) t.water_cells += (!t.solids.solid[n] && t.phi[n] < 0.0f) ? 1 : 0;
   Pcg32 rng(2024);
   for (int a = 0; a < 3; ++a)
     for (size_t n = 0; n < t.u[a].count(); ++n) t.u[a][n] = rng.uniform(-0.1f, 0.1f) + (a == 1 ? -9.81f * dt : 0.0f);

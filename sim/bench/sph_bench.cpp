@@ -15,6 +15,14 @@
 
 namespace bubbles {
 namespace {
+/// Cells per edge of the plume's box (sph_bench_plume): count / per_cell cells.
+int plume_side(size_t count, int res, float per_cell) {
+  const double cells = double(count) / double(std::max(1e-3f, per_cell));
+  return std::clamp(int(std::lround(std::cbrt(cells))), 1, res - 8);
+}
+}  // namespace
+
+namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -110,17 +118,9 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
   for (const size_t count : o.counts) {
     s.max_bubbles = count;
     BubbleSystem b(s);
-    // The occupied box: count / per_cell cells, centred in x and z, 4 cells above the floor.
-    const double cells = double(count) / double(std::max(1e-3f, o.per_cell));
-    const int side = std::clamp(int(std::lround(std::cbrt(cells))), 1, res - 8);
-    const float lo_xz = 0.5f * float(res - side) * dx, lo_y = 4.0f * dx;
-    const Vec3f lo{lo_xz, lo_y, lo_xz}, hi = lo + Vec3f(float(side) * dx);
-    Pcg32 rng(2026, 4);
-    for (size_t n = 0; n < count; ++n) {
-      const Vec3f x{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
-      const float r = rng.uniform(0.3f, 0.8f) * dx;
-      b.add_bubble(x, sample_velocity(g, u, x), r);
-    }
+    const BubbleParticles plume = sph_bench_plume(count, res, dx, o.per_cell);
+    for (size_t n = 0; n < plume.size(); ++n)
+      b.add_bubble(plume.position(n), sample_velocity(g, u, plume.position(n)), plume.radius[n]);
     MacVelocity accel(g);
     PhaseTimes times;
     b.advance(g, solid, u, phi, o.dt_grid, accel, 998.0f);  // warm-up (first touch, sorting)
@@ -153,7 +153,7 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
     nlohmann::json row;
     row["bubbles"] = count;
     row["bubbles_end"] = b.particles().size();
-    row["box_cells"] = side;
+    row["box_cells"] = plume_side(count, res, o.per_cell);
     row["substeps"] = substeps;
     row["grid_steps"] = steps;
     row["neighbors_mean"] = nb_pair;
@@ -173,6 +173,22 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
     out["counts"].push_back(row);
   }
   return out;
+}
+
+BubbleParticles sph_bench_plume(size_t count, int res, float dx, float per_cell) {
+  // The occupied box: count / per_cell cells, centred in x and z, 4 cells above the floor.
+  const int side = plume_side(count, res, per_cell);
+  const float lo_xz = 0.5f * float(res - side) * dx, lo_y = 4.0f * dx;
+  const Vec3f lo{lo_xz, lo_y, lo_xz}, hi = lo + Vec3f(float(side) * dx);
+  Pcg32 rng(2026, 4);
+  BubbleParticles p;
+  p.reserve(count);
+  for (size_t n = 0; n < count; ++n) {
+    const Vec3f x{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
+    const float r = rng.uniform(0.3f, 0.8f) * dx;
+    p.add(x, {}, r, mass_for_radius(r, 1.2f));
+  }
+  return p;
 }
 
 }  // namespace bubbles

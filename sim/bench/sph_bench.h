@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <vector>
 #include <nlohmann/json.hpp>
+#include "sim/sph/bubble_particles.h"
 
 namespace bubbles {
 
@@ -41,5 +42,11 @@ struct SphBenchOptions {
 /// cpu_ms_per_advance (process CPU time of all threads per timed advance), phases_ms:
 /// {name: ms per substep or per grid step}}, ...]}.
 nlohmann::json run_sph_bench(const SphBenchOptions& options);
+
+/// The benchmark's bubble plume: `count` bubbles uniformly at random (fixed seed) in a box
+/// of count / per_cell cells of edge dx (m), centred in x and z of a res^3 domain at the
+/// origin, 4 cells above its floor; radii uniform in [0.3, 0.8] dx, air mass, at rest.
+/// The CPU bench above and the Vulkan SPH benches use the same plume.
+BubbleParticles sph_bench_plume(size_t count, int res, float dx, float per_cell);
 
 }  // namespace bubbles

@@ -7,41 +7,13 @@
 #include "sim/core/rng.h"
 #include "sim/grid/mac_grid.h"
 #include "sim/grid/pressure_projection.h"
+#include "sim/grid/tank_scene.h"
 
 namespace bubbles::test {
 
-/// Everything one projection needs.
-struct Tank {
-  GridDesc g;
-  SolidBoundary solids;
-  Array3f phi;
-  MacVelocity u;
-};
-
-/// A tank of res cells with unit height (dx = 1/res.y), water below y = surface(x, z)
-/// (m), optional sphere obstacle in the water, all walls closed except the top if asked.
-inline Tank make_tank(Vec3i res, const std::function<float(float, float)>& surface, bool obstacle, bool open_top) {
-  Tank t;
-  t.g.res = res;
-  t.g.dx = 1.0f / float(res.y);
-  t.g.origin = Vec3f(0.0f);
-  if (open_top) t.solids.walls[size_t(wall_index(1, 1))] = WallType::Open;
-  t.phi.resize(res);
-  t.solids.solid.resize(res, 0);
-  const Vec3f ext = t.g.extent();
-  const Vec3f centre(0.5f * ext.x, 0.22f, 0.5f * ext.z);
-  for (int k = 0; k < res.z; ++k)
-    for (int j = 0; j < res.y; ++j)
-      for (int i = 0; i < res.x; ++i) {
-        const Vec3f p = t.g.cell_center(i, j, k);
-        t.phi(i, j, k) = p.y - surface(p.x, p.z);
-        Vec3f d = p - centre;
-        if (res.z == 1) d.z = 0.0f;
-        if (obstacle && length(d) < 0.12f) t.solids.solid(i, j, k) = 1;
-      }
-  t.u.resize(t.g);
-  return t;
-}
+/// The shared tank (sim/grid/tank_scene.h).
+using bubbles::make_tank;
+using bubbles::Tank;
 
 /// Fills every face with uniform random velocity in [-amp, amp] (m/s), fixed seed.
 inline void randomize(MacVelocity& u, uint64_t seed, float amp) {

@@ -6,38 +6,21 @@
 
 #include "sim/core/array3.h"
 #include "sim/grid/mac_grid.h"
+#include "sim/grid/tank_scene.h"
 
 namespace bubbles::gpu {
 
-/// Everything one projection needs.
-struct SloshTank {
-  GridDesc g;
-  SolidBoundary solids;
-  Array3f phi;   ///< m, negative in water
-  MacVelocity u; ///< m/s
-};
+/// The shared tank (sim/grid/tank_scene.h).
+using SloshTank = Tank;
 
 /// Water below y = 0.5 + 0.1 (x/X - 0.5) (m); velocity of the first sloshing mode,
 /// u_x = 0.5 sin(pi x/X) cos(pi y), u_y = 0.4 cos(pi x/X) sin(pi y) plus a weak swirl in z
 /// (not divergence-free: the projection removes the divergent part). Sphere obstacle of
 /// radius 0.12 m at (X/2, 0.22, Z/2) when asked.
 inline SloshTank make_slosh_tank(Vec3i res, bool obstacle, bool open_top) {
-  SloshTank t;
-  t.g.res = res;
-  t.g.dx = 1.0f / float(res.y);
-  if (open_top) t.solids.walls[size_t(wall_index(1, 1))] = WallType::Open;
-  t.phi.resize(res);
-  t.solids.solid.resize(res, 0);
+  const float width = float(res.x) / float(res.y);  // X (m): dx = 1 / res.y
+  SloshTank t = make_tank(res, [&](float x, float) { return 0.5f + 0.1f * (x / width - 0.5f); }, obstacle, open_top);
   const Vec3f ext = t.g.extent();
-  const Vec3f centre(0.5f * ext.x, 0.22f, 0.5f * ext.z);
-  for (int k = 0; k < res.z; ++k)
-    for (int j = 0; j < res.y; ++j)
-      for (int i = 0; i < res.x; ++i) {
-        const Vec3f p = t.g.cell_center(i, j, k);
-        t.phi(i, j, k) = p.y - (0.5f + 0.1f * (p.x / ext.x - 0.5f));
-        if (obstacle && length(p - centre) < 0.12f) t.solids.solid(i, j, k) = 1;
-      }
-  t.u.resize(t.g);
   const float pi = 3.14159265f;
   for (int a = 0; a < 3; ++a) {
     const Vec3i fr = t.g.face_res(a);

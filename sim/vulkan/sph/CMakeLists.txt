@@ -4,4 +4,4 @@
 bubbles_library(bubbles_vulkan_sph
   SOURCES sph_scan.cpp sph_neighbor_grid.cpp sph_pair.cpp sph_pair_bench.cpp
           sph_bubble_substep.cpp sph_bubble_bench.cpp
-  DEPS bubbles_vulkan bubbles_sph bubbles_grid bubbles_levelset bubbles_core)
+  DEPS bubbles_vulkan bubbles_bench bubbles_sph bubbles_grid bubbles_levelset bubbles_core)

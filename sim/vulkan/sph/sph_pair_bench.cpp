@@ -1,5 +1,7 @@
 #include "sim/vulkan/sph/sph_pair_bench.h"
 
+#include "sim/bench/sph_bench.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -19,23 +21,8 @@ constexpr int kRes = 128;       // domain cells per axis
 constexpr float kDx = 0.01f;    // m
 constexpr float kPerCell = 1.5f;
 
-// The plume of sim/bench/sph_bench.cpp (same box rule, radii and seed; positions only,
-// the velocity is irrelevant to these kernels).
-BubbleParticles plume(size_t count) {
-  BubbleParticles p;
-  p.reserve(count);
-  const double cells = double(count) / double(kPerCell);
-  const int side = std::clamp(int(std::lround(std::cbrt(cells))), 1, kRes - 8);
-  const float lo_xz = 0.5f * float(kRes - side) * kDx, lo_y = 4.0f * kDx;
-  const Vec3f lo{lo_xz, lo_y, lo_xz}, hi = lo + Vec3f(float(side) * kDx);
-  Pcg32 rng(2026, 4);
-  for (size_t n = 0; n < count; ++n) {
-    const Vec3f x{rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
-    const float r = rng.uniform(0.3f, 0.8f) * kDx;
-    p.add(x, {}, r, mass_for_radius(r, 1.2f));
-  }
-  return p;
-}
+// The plume of `bubbles bench sph` (positions and radii; velocity is irrelevant here).
+BubbleParticles plume(size_t count) { return sph_bench_plume(count, kRes, kDx, kPerCell); }
 
 // A smooth vorticity field (1/s), the curl of an ABC flow of amplitude 0.1 m/s.
 std::vector<Vec3f> vorticity(const BubbleParticles& p) {

@@ -79,6 +79,18 @@ struct GpuVectorOp {
 #define BUBBLES_GPU_VECTOR_OP_BYTES 16
 BUBBLES_GPU_ASSERT_SIZE(GpuVectorOp, BUBBLES_GPU_VECTOR_OP_BYTES)
 
+/// The exclusive prefix scan (sim/vulkan/scan.h, shaders/common/scan_*.comp): n elements.
+/// Each thread scans BUBBLES_SCAN_PER_THREAD consecutive elements, so one workgroup of
+/// BUBBLES_LOCAL_1D threads scans BUBBLES_SCAN_BLOCK.
+struct GpuScanOp {
+  uint n;
+  uint pad0, pad1, pad2;
+};
+#define BUBBLES_GPU_SCAN_OP_BYTES 16
+BUBBLES_GPU_ASSERT_SIZE(GpuScanOp, BUBBLES_GPU_SCAN_OP_BYTES)
+#define BUBBLES_SCAN_PER_THREAD 4
+#define BUBBLES_SCAN_BLOCK 1024
+
 /// Layout probe (tests/vulkan): a struct with a nested GpuGrid, read back field by field.
 struct GpuLayoutProbe {
   GpuGrid grid;

@@ -2,28 +2,17 @@
 #define BUBBLES_SHADERS_LAYOUT_LEVELSET_H
 /// Host/device layout of the levelset kernels (included by shaders/layout.h; same rules).
 /// Wrappers: sim/vulkan/levelset/ (reinitializer.h, device_particle_level_set.h,
-/// prefix_scan.h, particle_binning.h).
+/// particle_binning.h; the scan is sim/vulkan/scan.h).
 #ifdef __cplusplus
 namespace bubbles::gpu {
 #endif
 
 /// Elements one workgroup of the prefix scan covers (4 per thread of BUBBLES_LOCAL_1D).
-#define BUBBLES_SCAN_BLOCK 1024
 /// Key of a particle that takes no part in a binning (ParticleBinning).
 #define BUBBLES_BIN_NONE 0xffffffffu
 /// Local size of the plane kernels of the fast sweeping (x: along j', y: along k').
 #define BUBBLES_PLANE_LOCAL_X 32
 #define BUBBLES_PLANE_LOCAL_Y 8
-
-/// The prefix scan's passes (levelset_scan_block / levelset_scan_add): n elements;
-/// write_total: the block pass also writes out[n] = the total (single-block scans).
-struct GpuScanParams {
-  uint n;
-  uint write_total;
-  uint pad0, pad1;
-};
-#define BUBBLES_GPU_SCAN_PARAMS_BYTES 16
-BUBBLES_GPU_ASSERT_SIZE(GpuScanParams, BUBBLES_GPU_SCAN_PARAMS_BYTES)
 
 /// Binning passes: n keys, cells bins (count / scatter / sort over bins).
 struct GpuBinParams {

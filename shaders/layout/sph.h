@@ -5,10 +5,6 @@
 namespace bubbles::gpu {
 #endif
 
-/// Threads per workgroup of the prefix scan; each thread scans BUBBLES_SPH_SCAN_PER_THREAD
-/// consecutive elements, so one workgroup scans BUBBLES_SPH_SCAN_BLOCK elements.
-#define BUBBLES_SPH_SCAN_PER_THREAD 4
-#define BUBBLES_SPH_SCAN_BLOCK 1024
 /// Cells of at most this many particles are sorted by one thread (insertion sort, as the
 /// CPU's NeighborGrid); larger ones by a workgroup (merge sort) in sph_neighbor_sort_big.
 #define BUBBLES_SPH_SMALL_CELL 32

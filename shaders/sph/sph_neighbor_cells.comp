@@ -12,7 +12,7 @@ BUBBLES_BUFFER_RO(2, float, pz);
 BUBBLES_BUFFER_WO(3, uint, particle_cell);
 BUBBLES_BUFFER(4, uint, counts);
 void main() {
-  const uint i = sph_thread_index();
+  const uint i = dispatch_thread_index();
   if (i >= g.n) return;
   const uint c = sph_cell_index(g, sph_cell_coord(g, vec3(px[i], py[i], pz[i])));
   particle_cell[i] = c;

@@ -14,7 +14,7 @@ BUBBLES_BUFFER_WO(4, float, sx);
 BUBBLES_BUFFER_WO(5, float, sy);
 BUBBLES_BUFFER_WO(6, float, sz);
 void main() {
-  const uint s = sph_thread_index();
+  const uint s = dispatch_thread_index();
   if (s >= c.n) return;
   const uint i = sorted[s];
   sx[s] = px[i];

@@ -1,13 +1,8 @@
 // GLSL twins of NeighborGrid's cell arithmetic (sim/sph/neighbor_grid.h) for the sph
-// kernels, plus the flat thread index of 1-D kernels dispatched as 2-D grids of
-// BUBBLES_LOCAL_1D-thread workgroups (more than 65535 groups).
+// kernels (and, through common/dispatch.glsl, the flat index of 1-D kernels).
 #ifndef BUBBLES_SPH_NEIGHBOR_GRID_GLSL
 #define BUBBLES_SPH_NEIGHBOR_GRID_GLSL
-
-/// Element index of this thread in a 1-D kernel dispatched as (gx, gy) workgroups.
-uint sph_thread_index() { return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * BUBBLES_LOCAL_1D + gl_LocalInvocationID.x; }
-/// Workgroup index of this group in a 1-D kernel dispatched as (gx, gy) workgroups.
-uint sph_group_index() { return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
+#include "common/dispatch.glsl"
 
 /// NeighborGrid::axis_cell: floor((x - origin) / cell_size) via the host's 1/cell_size,
 /// clamped in float before the cast (NaN -> 0).

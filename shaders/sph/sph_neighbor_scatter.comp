@@ -10,7 +10,7 @@ BUBBLES_BUFFER_RO(0, uint, particle_cell);
 BUBBLES_BUFFER(1, uint, cursor);
 BUBBLES_BUFFER_WO(2, uint, sorted);
 void main() {
-  const uint i = sph_thread_index();
+  const uint i = dispatch_thread_index();
   if (i >= c.n) return;
   sorted[atomicAdd(cursor[particle_cell[i]], 1u)] = i;
 }

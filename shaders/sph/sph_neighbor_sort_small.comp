@@ -12,7 +12,7 @@ BUBBLES_BUFFER_RO(0, uint, cell_start);
 BUBBLES_BUFFER(1, uint, sorted);
 BUBBLES_BUFFER(2, uint, big);
 void main() {
-  const uint cell = sph_thread_index();
+  const uint cell = dispatch_thread_index();
   if (cell >= c.n) return;
   const uint first = cell_start[cell], last = cell_start[cell + 1];
   if (last - first <= 1u) return;

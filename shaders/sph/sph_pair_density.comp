@@ -18,7 +18,7 @@ BUBBLES_BUFFER_RO(3, float, radius);
 BUBBLES_BUFFER_WO(4, float, density);
 BUBBLES_BUFFER_WO(5, float, pressure);
 void main() {
-  const uint t = sph_thread_index();
+  const uint t = dispatch_thread_index();
   if (t >= d.grid.n) return;
   const uint i = sorted[t];
   const vec4 me = xyzm[t];

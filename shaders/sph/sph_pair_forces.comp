@@ -26,7 +26,7 @@ BUBBLES_BUFFER_WO(8, uint, others_out);
 BUBBLES_BUFFER(9, uint, capped_count);
 
 void main() {
-  const uint t = sph_thread_index();
+  const uint t = dispatch_thread_index();
   if (t >= p.grid.n) return;
   const bool pressure_on = (p.flags & BUBBLES_SPH_PRESSURE) != 0u;
   const bool cohesion_on = (p.flags & BUBBLES_SPH_COHESION) != 0u;

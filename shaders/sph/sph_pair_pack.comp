@@ -22,7 +22,7 @@ BUBBLES_BUFFER_WO(9, vec4, pos_r);
 BUBBLES_BUFFER_WO(10, vec4, mrp);
 BUBBLES_BUFFER_WO(11, vec4, om);
 void main() {
-  const uint t = sph_thread_index();
+  const uint t = dispatch_thread_index();
   if (t >= p.grid.n) return;
   const uint i = sorted[t];
   pos_r[t] = vec4(sx[t], sy[t], sz[t], radius[i]);

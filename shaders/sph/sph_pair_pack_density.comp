@@ -14,7 +14,7 @@ BUBBLES_BUFFER_RO(3, float, sz);
 BUBBLES_BUFFER_RO(4, float, mass);
 BUBBLES_BUFFER_WO(5, vec4, xyzm);
 void main() {
-  const uint t = sph_thread_index();
+  const uint t = dispatch_thread_index();
   if (t >= d.grid.n) return;
   xyzm[t] = vec4(sx[t], sy[t], sz[t], mass[sorted[t]]);
 }

@@ -1,6 +1,7 @@
 // The Vulkan runtime: device choice, buffers, the layout header's offsets as GLSL sees
 // them, the one error checker, and the deterministic reduction.
 #include <cstring>
+#include <algorithm>
 #include <numeric>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "sim/core/error.h"
 #include "sim/core/rng.h"
 #include "sim/vulkan/spirv_registry.h"
+#include "sim/vulkan/scan.h"
 #include "sim/vulkan/vector_ops.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
@@ -112,6 +114,47 @@ TEST(VulkanRuntime, WrongBufferCountOrPushSizeIsRefusedBeforeRecording) {
   EXPECT_THROW(s.dispatch(k, {&b}, GpuVectorOp{}, 1), std::invalid_argument);
   EXPECT_THROW(s.dispatch(k, {&b, &b}, GpuGrid{}, 1), std::invalid_argument);
   EXPECT_EQ(s.pending(), 0);
+}
+
+TEST(DeviceScan, ExclusiveScanEqualsSequentialScanForAnyLength) {
+  BUBBLES_REQUIRE_VULKAN(ctx);
+  DeviceScan scan(*ctx);
+  Pcg32 rng(5);
+  for (uint32_t n : {1u, 7u, 1023u, 1024u, 1025u, 5000u, 1048575u, 1048577u, 1500000u}) {
+    std::vector<uint32_t> v(n);
+    for (uint32_t& x : v) x = rng.next_u32() % 17u;
+    std::vector<uint32_t> want(n);
+    std::exclusive_scan(v.begin(), v.end(), want.begin(), 0u);
+    Buffer b = Buffer::from<uint32_t>(*ctx, v);
+    Stream s(*ctx);
+    scan.exclusive(s, b, n);
+    s.submit();
+    ASSERT_EQ(b.read<uint32_t>(), want) << "n = " << n;
+  }
+}
+
+TEST(DeviceScan, WithTotalWritesTheScanAndTheTotalForEveryLength) {
+  BUBBLES_REQUIRE_VULKAN(ctx);
+  DeviceScan scan(*ctx);
+  Pcg32 rng(7, 1);
+  for (uint32_t n : {0u, 1u, 5u, 1023u, 1024u, 1025u, 4097u, 300001u, 1048576u + 3u}) {
+    std::vector<uint32_t> v(std::max<uint32_t>(n, 1));
+    for (auto& x : v) x = uint32_t(rng.uniform() * 9.0f);
+    Buffer in = Buffer::from<uint32_t>(*ctx, v);
+    Buffer out(*ctx, (size_t(n) + 1) * 4);
+    Stream s(*ctx);
+    scan.exclusive_with_total(s, in, out, n);
+    s.submit();
+    const std::vector<uint32_t> got = out.read<uint32_t>();
+    uint32_t run = 0;
+    size_t bad = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      bad += got[i] != run;
+      run += v[i];
+    }
+    EXPECT_EQ(bad, 0u) << "n = " << n;
+    EXPECT_EQ(got[n], run) << "total, n = " << n;
+  }
 }
 
 TEST(VulkanCheck, NamesTheCallAndTheResultAndSeparatesDeviceLoss) {

@@ -2,6 +2,6 @@
 # sweeping, the particle level set's particle kernels, and the reusable prefix scan and
 # counting-sort binning they use.
 bubbles_library(bubbles_vulkan_levelset
-  SOURCES prefix_scan.cpp particle_binning.cpp device_reinitializer.cpp device_particle_level_set.cpp
+  SOURCES particle_binning.cpp device_reinitializer.cpp device_particle_level_set.cpp
           levelset_bench.cpp
   DEPS bubbles_vulkan bubbles_levelset)

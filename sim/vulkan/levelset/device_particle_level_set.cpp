@@ -110,7 +110,7 @@ void DeviceParticleLevelSet::advect(Stream& s, const DeviceMac& vel, float dt) {
   p.dt = dt;
   s.dispatch(advect_, {&a_.x, &a_.y, &a_.z, &vel[0].buf, &vel[1].buf, &vel[2].buf, &flags_}, p, groups());
   if (!pls_.drop_particles_leaving_domain) return;
-  prefix_.exclusive(s, flags_, scan_, n_);
+  prefix_.exclusive_with_total(s, flags_, scan_, n_);
   s.submit();
   const uint32_t kept = read_word(scan_, n_);
   if (kept == n_) return;
@@ -151,7 +151,7 @@ std::vector<EscapedParticle> DeviceParticleLevelSet::take_escaped(Stream& s, con
   GpuPlsParams p = params();
   p.sign = sign;
   s.dispatch(escape_flags_, {&a_.x, &a_.y, &a_.z, &a_.r, &a_.s, &phi.buf, &flags_}, p, groups());
-  prefix_.exclusive(s, flags_, scan_, n_);
+  prefix_.exclusive_with_total(s, flags_, scan_, n_);
   p.flag = 1;
   s.dispatch(compact_,
              {&a_.x, &a_.y, &a_.z, &a_.r, &a_.s, &b_.x, &b_.y, &b_.z, &b_.r, &b_.s, &flags_, &scan_, &escaped_}, p,

@@ -12,7 +12,7 @@
 #include "sim/levelset/particle_level_set.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/levelset/particle_binning.h"
-#include "sim/vulkan/levelset/prefix_scan.h"
+#include "sim/vulkan/scan.h"
 #include "sim/vulkan/vulkan_context.h"
 
 namespace bubbles::gpu {
@@ -77,7 +77,7 @@ class DeviceParticleLevelSet {
   uint32_t n_ = 0, capacity_ = 0;
   Soa a_, b_;  // a_: the particles; b_: compaction target
   Buffer flags_, scan_, keys_, escaped_;
-  PrefixScan prefix_;
+  DeviceScan prefix_;
   ParticleBinning binning_;
   Kernel advect_, compact_, escape_flags_, correct_keys_, correct_gather_, adjust_radii_;
 };

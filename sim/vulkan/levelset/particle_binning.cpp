@@ -24,7 +24,7 @@ void ParticleBinning::build(Stream& s, const Buffer& keys, uint32_t n, uint32_t 
   s.fill(counts_, 0u, size_t(bins) * 4);
   s.fill(cursor_, 0u, size_t(bins) * 4);
   if (n > 0) s.dispatch(count_, {&keys, &counts_}, p, groups_for(n, BUBBLES_LOCAL_1D));
-  scan_.exclusive(s, counts_, start_, bins);
+  scan_.exclusive_with_total(s, counts_, start_, bins);
   if (n > 0) s.dispatch(scatter_, {&keys, &start_, &cursor_, &sorted_}, p, groups_for(n, BUBBLES_LOCAL_1D));
   if (bins > 0) s.dispatch(sort_, {&start_, &sorted_}, p, groups_for(bins, BUBBLES_LOCAL_1D));
 }

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/vulkan/levelset/prefix_scan.h"
+#include "sim/vulkan/scan.h"
 #include "sim/vulkan/vulkan_context.h"
 
 namespace bubbles::gpu {
@@ -30,7 +30,7 @@ class ParticleBinning {
 
  private:
   Context& ctx_;
-  PrefixScan scan_;
+  DeviceScan scan_;
   Kernel count_, scatter_, sort_;
   Buffer counts_, start_, cursor_, sorted_;
   std::vector<Buffer> retired_;

@@ -43,7 +43,7 @@
 #include "sim/vulkan/device_bubbles.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/sph/sph_neighbor_grid.h"
-#include "sim/vulkan/sph/sph_scan.h"
+#include "sim/vulkan/scan.h"
 #include "sim/vulkan/vulkan_context.h"
 
 namespace bubbles::gpu {

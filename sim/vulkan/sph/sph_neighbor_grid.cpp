@@ -63,19 +63,19 @@ void DeviceNeighborGrid::build(Stream& s, const Buffer& x, const Buffer& y, cons
   s.fill(cell_start, 0u, (size_t(nc) + 1) * 4);
   if (n == 0) return;
   const GpuSphGrid g{o.x, o.y, o.z, 1.0f / cell, d.x, d.y, d.z, n};
-  sph_dispatch_1d(s, cells_, {&x, &y, &z, &particle_cell, &cell_start}, g, n);
+  dispatch_1d(s, cells_, {&x, &y, &z, &particle_cell, &cell_start}, g, n);
   // 3. Exclusive scan: counts -> first slots; the last entry becomes n.
   scan_.exclusive(s, cell_start, nc + 1);
   // 4. Scatter through per-cell cursors (a copy of the first slots).
   s.copy(cell_start, cursor_, size_t(nc) * 4);
   const GpuSphCount pn{n, 0, 0, 0}, pc{nc, 0, 0, 0};
-  sph_dispatch_1d(s, scatter_, {&particle_cell, &cursor_, &sorted}, pn, n);
+  dispatch_1d(s, scatter_, {&particle_cell, &cursor_, &sorted}, pn, n);
   // 5. Segmented sort: small cells per thread, crowded cells per workgroup.
   s.fill(big_, 0u, 4);
-  sph_dispatch_1d(s, sort_small_, {&cell_start, &sorted, &big_}, pc, nc);
+  dispatch_1d(s, sort_small_, {&cell_start, &sorted, &big_}, pc, nc);
   s.dispatch(sort_big_, {&cell_start, &sorted, &scratch_, &big_}, pc, BUBBLES_SPH_BIG_SORT_GROUPS);
   // 6. Positions in slot order.
-  sph_dispatch_1d(s, gather_, {&sorted, &x, &y, &z, &sorted_x, &sorted_y, &sorted_z}, pn, n);
+  dispatch_1d(s, gather_, {&sorted, &x, &y, &z, &sorted_x, &sorted_y, &sorted_z}, pn, n);
 }
 
 }  // namespace bubbles::gpu

@@ -18,7 +18,7 @@
 
 #include "sim/core/vec.h"
 #include "sim/vulkan/device_bubbles.h"
-#include "sim/vulkan/sph/sph_scan.h"
+#include "sim/vulkan/scan.h"
 #include "sim/vulkan/vulkan_context.h"
 
 namespace bubbles::gpu {

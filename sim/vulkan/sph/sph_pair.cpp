@@ -21,9 +21,9 @@ void density(Stream& s, DeviceBubbles& b, const DeviceNeighborGrid& grid, const 
   using F = BubbleField;
   // (x, y, z, m) gathered into slot order (16-byte records), then the density sweep.
   Buffer& xyzm = grid.query_scratch(0);
-  sph_dispatch_1d(s, grid.query_kernel(SphQuery::DensityPack),
+  dispatch_1d(s, grid.query_kernel(SphQuery::DensityPack),
                   {&grid.sorted, &grid.sorted_x, &grid.sorted_y, &grid.sorted_z, &b[F::Mass], &xyzm}, d, b.count);
-  sph_dispatch_1d(s, grid.query_kernel(SphQuery::Density),
+  dispatch_1d(s, grid.query_kernel(SphQuery::Density),
                   {&grid.cell_start, &grid.sorted, &xyzm, &b[F::Radius], &b[F::Density], &b[F::Pressure]}, d,
                   b.count);
 }
@@ -63,11 +63,11 @@ void sph_pair_forces(Stream& s, DeviceBubbles& b, const DeviceNeighborGrid& grid
   const Buffer* ot = others ? others : &grid.dummy();
   // Neighbour inputs gathered into slot order (16-byte records), then the pair sweep.
   Buffer &pos_r = grid.query_scratch(0), &mrp = grid.query_scratch(1), &om_s = grid.query_scratch(2);
-  sph_dispatch_1d(s, grid.query_kernel(SphQuery::PairPack),
+  dispatch_1d(s, grid.query_kernel(SphQuery::PairPack),
                   {&grid.sorted, &grid.sorted_x, &grid.sorted_y, &grid.sorted_z, &b[F::Radius], &b[F::Mass],
                    &b[F::Density], &b[F::Pressure], om, &pos_r, &mrp, &om_s},
                   p, b.count);
-  sph_dispatch_1d(s, grid.query_kernel(SphQuery::PairForces),
+  dispatch_1d(s, grid.query_kernel(SphQuery::PairForces),
                   {&grid.cell_start, &grid.sorted, &pos_r, &mrp, &om_s, &b[F::FX], &b[F::FY], &b[F::FZ], ot,
                    &capped_count},
                   p, b.count);

@@ -20,7 +20,6 @@
 #include "sim/vulkan/levelset/device_particle_level_set.h"
 #include "sim/vulkan/levelset/device_reinitializer.h"
 #include "sim/vulkan/levelset/particle_binning.h"
-#include "sim/vulkan/levelset/prefix_scan.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
 namespace bubbles::gpu {
@@ -58,30 +57,6 @@ FieldDiff compare(const Array3f& a, const Array3f& b) {
     d.max_abs = std::max(d.max_abs, double(std::fabs(a[n] - b[n])));
   }
   return d;
-}
-
-TEST(LevelsetPrefixScan, EqualsTheSequentialExclusiveScanForEveryLength) {
-  BUBBLES_REQUIRE_VULKAN(ctx);
-  PrefixScan scan(*ctx);
-  Pcg32 rng(7, 1);
-  for (uint32_t n : {0u, 1u, 5u, 1023u, 1024u, 1025u, 4097u, 300001u, 1048576u + 3u}) {
-    std::vector<uint32_t> v(std::max<uint32_t>(n, 1));
-    for (auto& x : v) x = uint32_t(rng.uniform() * 9.0f);
-    Buffer in = Buffer::from<uint32_t>(*ctx, v);
-    Buffer out(*ctx, (size_t(n) + 1) * 4);
-    Stream s(*ctx);
-    scan.exclusive(s, in, out, n);
-    s.submit();
-    const std::vector<uint32_t> got = out.read<uint32_t>();
-    uint32_t run = 0;
-    size_t bad = 0;
-    for (uint32_t i = 0; i < n; ++i) {
-      bad += got[i] != run;
-      run += v[i];
-    }
-    EXPECT_EQ(bad, 0u) << "n = " << n;
-    EXPECT_EQ(got[n], run) << "total, n = " << n;
-  }
 }
 
 TEST(LevelsetParticleBinning, CountingSortEqualsStableHostSortByKey) {

@@ -11,7 +11,7 @@
 #include "sim/sph/neighbor_grid.h"
 #include "sim/vulkan/device_bubbles.h"
 #include "sim/vulkan/sph/sph_neighbor_grid.h"
-#include "sim/vulkan/sph/sph_scan.h"
+#include "sim/vulkan/scan.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
 namespace bubbles::gpu {
@@ -53,23 +53,6 @@ void expect_same_grid(Context& ctx, const BubbleParticles& p, Vec3f origin, floa
 }
 
 // Scan lengths around the block size (1024) and its square (two and three levels).
-TEST(DeviceScan, ExclusiveScanEqualsSequentialScanForAnyLength) {
-  BUBBLES_REQUIRE_VULKAN(ctx);
-  DeviceScan scan(*ctx);
-  Pcg32 rng(5);
-  for (uint32_t n : {1u, 7u, 1023u, 1024u, 1025u, 5000u, 1048575u, 1048577u, 1500000u}) {
-    std::vector<uint32_t> v(n);
-    for (uint32_t& x : v) x = rng.next_u32() % 17u;
-    std::vector<uint32_t> want(n);
-    std::exclusive_scan(v.begin(), v.end(), want.begin(), 0u);
-    Buffer b = Buffer::from<uint32_t>(*ctx, v);
-    Stream s(*ctx);
-    scan.exclusive(s, b, n);
-    s.submit();
-    ASSERT_EQ(b.read<uint32_t>(), want) << "n = " << n;
-  }
-}
-
 // Uniform particles, 10 % outside the grid on every side (clamped into border cells).
 TEST(DeviceNeighborGrid, EqualsCpuGridForRandomParticlesInAndOutsideTheGrid) {
   BUBBLES_REQUIRE_VULKAN(ctx);

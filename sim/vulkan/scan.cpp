@@ -1,4 +1,4 @@
-#include "sim/vulkan/sph/sph_scan.h"
+#include "sim/vulkan/scan.h"
 
 #include <algorithm>
 
@@ -6,9 +6,9 @@
 
 namespace bubbles::gpu {
 
-SphGroups sph_groups_2d(uint64_t groups) {
+Groups2d groups_2d(uint64_t groups) {
   constexpr uint64_t kMaxX = 65535;
-  SphGroups g;
+  Groups2d g;
   g.x = uint32_t(std::clamp<uint64_t>(groups, 1, kMaxX));
   g.y = uint32_t((groups + g.x - 1) / g.x);
   if (g.y == 0) g.y = 1;
@@ -17,8 +17,8 @@ SphGroups sph_groups_2d(uint64_t groups) {
 
 DeviceScan::DeviceScan(Context& ctx)
     : ctx_(ctx),
-      blocks_(ctx, "sph_scan_blocks", 2, sizeof(GpuSphCount)),
-      add_(ctx, "sph_scan_add", 2, sizeof(GpuSphCount)),
+      blocks_(ctx, "scan_blocks", 2, sizeof(GpuScanOp)),
+      add_(ctx, "scan_add", 2, sizeof(GpuScanOp)),
       sums_(kLevels) {}
 
 Buffer& DeviceScan::level_sums(size_t level, uint32_t groups) {
@@ -36,17 +36,30 @@ void DeviceScan::exclusive(Stream& s, Buffer& data, uint32_t n) {
   record(s, data, n, 0);
 }
 
+void DeviceScan::exclusive_with_total(Stream& s, const Buffer& in, Buffer& out, uint32_t n) {
+  // out[0..n) = in, out[n] = 0, then the scan of n + 1 elements leaves the total in out[n].
+  if (n > 0) s.copy(in, out, size_t(n) * sizeof(uint32_t));
+  s.fill(out, 0u, sizeof(uint32_t), size_t(n) * sizeof(uint32_t));
+  record(s, out, n + 1, 0);
+}
+
+void ensure_capacity(Context& ctx, Buffer& b, size_t bytes, std::vector<Buffer>& retired) {
+  if (b && b.bytes() >= bytes) return;
+  if (b) retired.push_back(std::move(b));
+  b = Buffer(ctx, std::max<size_t>(bytes + bytes / 2, 64));
+}
+
 void DeviceScan::record(Stream& s, Buffer& data, uint32_t n, size_t level) {
-  const uint32_t groups = groups_for(n, BUBBLES_SPH_SCAN_BLOCK);
+  const uint32_t groups = groups_for(n, BUBBLES_SCAN_BLOCK);
   Buffer& sums = level_sums(level, groups);
-  const GpuSphCount c{n, 0, 0, 0};
+  const GpuScanOp c{n, 0, 0, 0};
   // Blocks scanned in place; their totals into sums.
-  const SphGroups g = sph_groups_2d(groups);
+  const Groups2d g = groups_2d(groups);
   s.dispatch(blocks_, {&data, &sums}, c, g.x, g.y);
   if (groups == 1) return;
   // Totals scanned (next level), then added to their blocks.
   record(s, sums, groups, level + 1);
-  sph_dispatch_1d(s, add_, {&data, &sums}, c, n);
+  dispatch_1d(s, add_, {&data, &sums}, c, n);
 }
 
 }  // namespace bubbles::gpu

@@ -17,6 +17,9 @@
 #ifdef BUBBLES_VK_PRESSURE
 #include "sim/vulkan/pressure/device_projection.h"
 #endif
+#ifdef BUBBLES_VK_SPH
+#include "sim/vulkan/sph/sph_bubble_system.h"
+#endif
 #ifdef BUBBLES_VK_LEVELSET
 #include "sim/vulkan/levelset/device_particle_level_set.h"
 #include "sim/vulkan/levelset/device_reinitializer.h"
@@ -32,7 +35,8 @@ enum Group : unsigned {
   kExt = 1u << 2,        // Simulation::external_
   kFaceValid = 1u << 3,  // Simulation::face_valid_ / the projection's valid faces
   kPls = 1u << 4,        // the particle level set's particles
-  kAll = (1u << 5) - 1
+  kBubbles = 1u << 5,    // the SPH bubbles (device -> host only: the host never moves them)
+  kAll = (1u << 6) - 1
 };
 
 }  // namespace
@@ -52,6 +56,9 @@ struct DeviceStepper::Impl {
 #endif
 #ifdef BUBBLES_VK_PRESSURE
   std::unique_ptr<gpu::DeviceProjection> projection;
+#endif
+#ifdef BUBBLES_VK_SPH
+  std::unique_ptr<gpu::DeviceBubbleSystem> bubbles;
 #endif
 #ifdef BUBBLES_VK_LEVELSET
   std::unique_ptr<gpu::DeviceReinitializer> reinit;
@@ -79,6 +86,12 @@ struct DeviceStepper::Impl {
     if ((g & kPls) && pls && sim.pls_) {
       pls->download(*sim.pls_);
       bytes += double(sim.pls_->size()) * 24;
+    }
+#endif
+#ifdef BUBBLES_VK_SPH
+    if ((g & kBubbles) && bubbles && sim.bubbles_) {
+      bubbles->download(*sim.bubbles_);
+      bytes += double(sim.bubbles_->particles().size()) * (4.0 * gpu::kBubbleFields + 4.0);
     }
 #endif
     host_stale &= ~g;
@@ -181,8 +194,12 @@ DeviceStepper::DeviceStepper(Simulation& sim) : impl_(std::make_unique<Impl>()) 
   m.reinit = std::make_unique<gpu::DeviceReinitializer>(c, m.grid);
   if (sim.pls_) m.pls = std::make_unique<gpu::DeviceParticleLevelSet>(c, *sim.pls_);
 #endif
+#ifdef BUBBLES_VK_SPH
+  if (sim.bubbles_) m.bubbles = std::make_unique<gpu::DeviceBubbleSystem>(c, m.grid, sim.solids_, *sim.bubbles_);
+#endif
   // The initial state goes up once here; the counter then measures the steps' traffic.
-  m.need_device(sim, kAll);
+  m.need_device(sim, kAll & ~kBubbles);
+  m.device_stale &= ~kBubbles;
   m.bytes = 0;
 }
 
@@ -224,19 +241,38 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
 
   if (sim.bubbles_) {
     ScopedPhase p(phases, "bubbles");
-    // The SPH bubbles run on the host in this build (their device kernels are issue 6's
-    // next step): they read u and phi and add their reactions to the external forces.
-    // The escaped air particles are found on the device where the particles live there
-    // (only the short list comes back); the bubbles then need u and phi on the host.
+    // The SPH bubbles (DeviceBubbleSystem: the host only emits and keeps the clock) read u
+    // and phi and add their reactions to the external forces, once per grid step.
+    // Escaped air (paper §3): found on the device where the particles live there (only
+    // the short list comes back); free surface at every step, two-phase at reseeding.
+    bool escaped_known = false;
 #ifdef BUBBLES_VK_LEVELSET
     if (sim.pls_ && m.pls && scene.bubbles.escaped_air && !sim.two_phase()) {
       m.need_device(sim, kPhi | kPls);
       sim.escaped_air_ = m.pls->take_escaped(*m.stream, m.phi, +1);
       m.host_stale |= kPls;
       m.bytes += double(sim.escaped_air_.size()) * sizeof(EscapedParticle);
-      m.on_host(sim, kVel | kPhi, kExt, [&] { sim.advance_bubbles_with_escaped(dt, st); });
+      escaped_known = true;
+    }
+#endif
+#ifdef BUBBLES_VK_SPH
+    if (m.bubbles && (escaped_known || !sim.pls_ || !scene.bubbles.escaped_air || sim.two_phase())) {
+      if (sim.pls_ && scene.bubbles.escaped_air && !sim.escaped_air_.empty()) {
+        // Filtering samples phi at the few escaped particles: phi comes down only then.
+        m.need_host(sim, kPhi);
+        st.bubbles_from_air = int(m.bubbles->add_escaped(sim.entrained_air()));
+      }
+      sim.escaped_air_.clear();
+      BubbleStepStats b;
+      m.on_device(sim, "bubbles", kVel | kPhi | kExt, kExt | kBubbles, [&](gpu::Stream& s) {
+        b = m.bubbles->advance(s, m.solids, m.vel, m.phi, dt, m.ext, scene.solver.density);
+      });
+      Simulation::record_bubble_stats(b, st);
     } else
 #endif
+    if (escaped_known) {
+      m.on_host(sim, kVel | kPhi, kExt, [&] { sim.advance_bubbles_with_escaped(dt, st); });
+    } else
       m.on_host(sim, kVel | kPhi | kPls, kExt | kPls, [&] { sim.advance_bubbles(dt, st); });
   }
   {

@@ -422,25 +422,27 @@ void Simulation::advance_bubbles(float dt, StepStats& st) {
   advance_bubbles_with_escaped(dt, st);
 }
 
+std::vector<EscapedParticle> Simulation::entrained_air() const {
+  // Air particles inside an active source were not entrained: the source overwrote
+  // their air with water (apply_sources), so they are dropped, not turned into bubbles.
+  const float t = float(time_);
+  // Only air found a cell or more inside the water counts as entrained: within the
+  // first cell the particle and the level set merely disagree about where the surface
+  // is (the free-surface air velocity is extrapolated, not solved), and taking those as
+  // bubbles turns a splashing surface into a froth the water cannot carry.
+  std::vector<EscapedParticle> kept = escaped_air_;
+  std::erase_if(kept, [&](const EscapedParticle& e) {
+    if (!(sample_cell(grid_, phi_, e.position) < -grid_.dx)) return true;
+    for (const Source& src : scene_.sources)
+      if (t >= src.start && t < src.end + 1.0f / scene_.output.fps && src.region.sdf(e.position) < grid_.dx)
+        return true;
+    return false;
+  });
+  return merge_escaped_per_cell(grid_, kept, scene_.bubbles.radius_max);
+}
+
 void Simulation::advance_bubbles_with_escaped(float dt, StepStats& st) {
-  if (pls_ && scene_.bubbles.escaped_air) {
-    // Air particles inside an active source were not entrained: the source overwrote
-    // their air with water (apply_sources), so they are dropped, not turned into bubbles.
-    const float t = float(time_);
-    // Only air found a cell or more inside the water counts as entrained: within the
-    // first cell the particle and the level set merely disagree about where the surface
-    // is (the free-surface air velocity is extrapolated, not solved), and taking those as
-    // bubbles turns a splashing surface into a froth the water cannot carry.
-    std::erase_if(escaped_air_, [&](const EscapedParticle& e) {
-      if (!(sample_cell(grid_, phi_, e.position) < -grid_.dx)) return true;
-      for (const Source& src : scene_.sources)
-        if (t >= src.start && t < src.end + 1.0f / scene_.output.fps && src.region.sdf(e.position) < grid_.dx)
-          return true;
-      return false;
-    });
-    st.bubbles_from_air =
-        int(bubbles_->add_escaped(merge_escaped_per_cell(grid_, escaped_air_, scene_.bubbles.radius_max)));
-  }
+  if (pls_ && scene_.bubbles.escaped_air) st.bubbles_from_air = int(bubbles_->add_escaped(entrained_air()));
   escaped_air_.clear();
   // The bubbles move through this step in u^n and phi^n; their reactions enter this step's
   // force phase (eq. 1 right-hand side, once per grid step, §3.3), over the same dt.
@@ -448,7 +450,10 @@ void Simulation::advance_bubbles_with_escaped(float dt, StepStats& st) {
   // model: bubbles live in water (they pop where phi > 0), and a bubble next to the
   // interface whose stencil reaches an air face would otherwise give that face 1000 times
   // the acceleration (measured: the ratio-1000 hard case blew up at 8e3 m/s).
-  const BubbleStepStats b = bubbles_->advance(grid_, solids_, vel_, phi_, dt, external_, scene_.solver.density);
+  record_bubble_stats(bubbles_->advance(grid_, solids_, vel_, phi_, dt, external_, scene_.solver.density), st);
+}
+
+void Simulation::record_bubble_stats(const BubbleStepStats& b, StepStats& st) {
   st.bubble_substeps = b.substeps;
   st.bubbles_emitted = int(b.emitted);
   st.bubbles_popped = int(b.popped);

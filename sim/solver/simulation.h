@@ -20,6 +20,7 @@ class ParticleLevelSet;
 class ViscositySolver;
 class BubbleSystem;
 class DeviceStepper;
+struct BubbleStepStats;
 
 /// What one grid step did.
 struct StepStats {
@@ -168,6 +169,11 @@ class Simulation {
   void advance_bubbles(float dt, StepStats& st);
   /// advance_bubbles after the escaped air particles were collected into escaped_air_.
   void advance_bubbles_with_escaped(float dt, StepStats& st);
+  /// escaped_air_ filtered to the air entrained in water (a cell or more deep, not in an
+  /// active source) and merged per cell into bubble seeds (merge_escaped_per_cell).
+  std::vector<EscapedParticle> entrained_air() const;
+  /// One bubble advance's counts into the step's statistics.
+  static void record_bubble_stats(const BubbleStepStats& b, StepStats& st);
   /// stable_dt() for a known max speed (m/s).
   double stable_dt_for(double speed) const;
   void check_finite(const char* field) const;

@@ -165,6 +165,11 @@ void BubbleSystem::remove_flagged(size_t* counter) {
 }
 
 void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st) {
+  emit_into(g, solid, dt, 0, p_, ids_, st);
+}
+
+void BubbleSystem::emit_into(const GridDesc& g, const SolidBoundary& solid, float dt, size_t live,
+                             BubbleParticles& out, std::vector<uint32_t>& out_ids, BubbleStepStats& st) {
   for (size_t e = 0; e < s_.emitters.size(); ++e) {
     const BubbleEmitter& em = s_.emitters[e];
     // The part of [time_, time_ + dt) inside the emitter's window [start, end).
@@ -179,7 +184,7 @@ void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt,
       const Vec3f pos{rng.uniform(em.lo.x, em.hi.x), rng.uniform(em.lo.y, em.hi.y), rng.uniform(em.lo.z, em.hi.z)};
       const float r = rng.uniform(em.r_min, em.r_max);
       const Vec3i c = cell_of(g, pos);
-      if (p_.size() >= s_.max_bubbles) {
+      if (live + out.size() >= s_.max_bubbles) {
         ++st.refused_cap;
         ++refused_total_;
         continue;
@@ -188,8 +193,8 @@ void BubbleSystem::emit(const GridDesc& g, const SolidBoundary& solid, float dt,
         ++st.refused_solid;
         continue;
       }
-      p_.add(pos, em.velocity, r, mass_for_radius(r, float(s_.preset.fluid.rho_a)));
-      ids_.push_back(next_id_++);
+      out.add(pos, em.velocity, r, mass_for_radius(r, float(s_.preset.fluid.rho_a)));
+      out_ids.push_back(next_id_++);
       ++st.emitted;
     }
   }
@@ -225,23 +230,74 @@ void BubbleSystem::build_neighbors(const GridDesc& g) {
       });
   box_lo_ = box.lo;
   box_hi_ = box.hi;
+  const BubbleNeighborLattice l = bubble_neighbor_lattice(g, box.lo, box.hi, r_max_, s_.sph);
+  ngrid_.build(p_, l.lo, l.cell, l.dims);
+}
+
+BubbleNeighborLattice bubble_neighbor_lattice(const GridDesc& g, Vec3f box_lo, Vec3f box_hi, float r_max,
+                                              const SphForceParams& sph) {
   // (Measured: cells of R/2 or R/3 scan fewer candidates but cost more rows; R is fastest.)
-  float cell = std::max(sph_interaction_radius_for(r_max_, s_.sph), 1e-6f * g.dx);
+  float cell = std::max(sph_interaction_radius_for(r_max, sph), 1e-6f * g.dx);
   Vec3f lo, hi;
   Vec3i dims;
   for (;;) {
     for (int a = 0; a < 3; ++a) {
       // Snap to the lattice (clamped into the domain; positions are inside it).
-      const float l = clampv(box.lo[a], g.origin[a], g.origin[a] + g.extent()[a]);
+      const float l = clampv(box_lo[a], g.origin[a], g.origin[a] + g.extent()[a]);
       lo[a] = g.origin[a] + std::floor((l - g.origin[a]) / cell) * cell;
-      hi[a] = std::max(box.hi[a], lo[a]);
+      hi[a] = std::max(box_hi[a], lo[a]);
     }
     dims = neighbor_grid_dims_for_box(lo, hi, cell);
     for (int a = 0; a < 3; ++a) dims[a] += 1;  // the box's far face may round onto a new cell
     if (dims.volume() <= (int64_t(1) << 22)) break;
     cell *= 1.5f;
   }
-  ngrid_.build(p_, lo, cell, dims);
+  return {lo, cell, dims};
+}
+
+DetachedBubbles BubbleSystem::emit_detached(const GridDesc& g, const SolidBoundary& solid, float dt_grid,
+                                            size_t live) {
+  DetachedBubbles d;
+  BubbleStepStats st;
+  st.refused_cap = pending_refusals_;
+  pending_refusals_ = 0;
+  emit_into(g, solid, dt_grid, live, d.particles, d.ids, st);
+  d.refused_cap = st.refused_cap;
+  d.refused_solid = st.refused_solid;
+  return d;
+}
+
+DetachedBubbles BubbleSystem::escaped_detached(const std::vector<EscapedParticle>& escaped, size_t live) {
+  DetachedBubbles d;
+  for (const EscapedParticle& e : escaped) {
+    if (e.sign <= 0 || !(e.radius > 0.0f)) continue;
+    if (live + d.particles.size() >= s_.max_bubbles) {  // add_bubble's refusal
+      ++refused_total_;
+      ++pending_refusals_;
+      ++d.refused_cap;
+      continue;
+    }
+    d.particles.add(e.position, Vec3f{}, e.radius, mass_for_radius(e.radius, float(s_.preset.fluid.rho_a)));
+    d.ids.push_back(next_id_++);
+  }
+  return d;
+}
+
+void BubbleSystem::finish_detached_step(float dt_grid, int substeps, size_t neighbor_capped, size_t slip_capped) {
+  time_ += double(dt_grid);
+  step_ += uint64_t(substeps);
+  neighbor_capped_total_ += neighbor_capped;
+  slip_capped_total_ += slip_capped;
+}
+
+void BubbleSystem::restore_particles(const BubbleParticles& p, std::span<const uint32_t> ids) {
+  BUBBLES_CHECK_EQ(ids.size(), p.size());
+  p_ = p;
+  ids_.assign(ids.begin(), ids.end());
+  trail_.assign(p_.size(), OwnTrail{});
+  own_impulse_.clear();
+  shape_cd_.clear();
+  refresh_radius_range();
 }
 
 void BubbleSystem::ensure_vorticity(const GridDesc& g, const MacVelocity& u) {

@@ -113,6 +113,29 @@ struct BubbleStepStats {
   size_t slip_capped = 0;      ///< bubble-substeps whose slip speed was capped (max_slip_speed)
 };
 
+/// The neighbour grid lattice of BubbleSystem's substeps: cells of edge cell (m) >= the
+/// interaction radius sph_interaction_radius_for(r_max, sph) (grown by 1.5 until the grid
+/// has at most 4M cells), anchored on the lattice of that edge at the domain origin, lo
+/// (world m) the lattice corner at or below the bubbles' box [box_lo, box_hi] (clamped
+/// into the domain), dims the cells covering the box plus one per axis.
+struct BubbleNeighborLattice {
+  Vec3f lo{};       ///< lower corner of cell (0,0,0) (world m)
+  float cell = 1;   ///< cell edge (m)
+  Vec3i dims{1, 1, 1};  ///< cells per axis
+};
+/// The lattice BubbleSystem::advance builds its neighbour grid on (see BubbleNeighborLattice).
+BubbleNeighborLattice bubble_neighbor_lattice(const GridDesc& g, Vec3f box_lo, Vec3f box_hi, float r_max,
+                                              const SphForceParams& sph);
+
+/// New bubbles made for a driver that keeps the bubbles elsewhere (the device driver,
+/// sim/vulkan/sph/sph_bubble_system.h), NOT stored in BubbleSystem's particle arrays.
+struct DetachedBubbles {
+  BubbleParticles particles;  ///< in creation order: position, velocity, radius, mass (rest 0)
+  std::vector<uint32_t> ids;  ///< their ids (the disturbance key), one per bubble
+  size_t refused_cap = 0;     ///< refused by the cap (emit_detached: plus the pending refusals)
+  size_t refused_solid = 0;   ///< emitter bubbles refused in an obstacle cell
+};
+
 /// The SPH bubble set and its time stepping (see the file comment).
 class BubbleSystem {
  public:
@@ -167,8 +190,33 @@ class BubbleSystem {
   /// Results do not depend on it.
   void set_phase_times(PhaseTimes* times) { times_ = times; }
 
+  // ---- hooks for a driver that keeps the bubbles elsewhere (sph_bubble_system.h) --------
+  // Such a driver calls, per grid step: emit_detached (instead of advance's emission),
+  // then its own advance, then finish_detached_step; escaped air through escaped_detached.
+  /// advance()'s emission step for [time(), time() + dt_grid) with `live` bubbles alive
+  /// (the cap test counts live + those created so far): the same RNG draws, cap and
+  /// obstacle refusals and ids as emit(); the new bubbles are returned, not kept.
+  /// refused_cap also takes (and clears) the refusals pending since the last step, as
+  /// advance()'s stats do. Does not move time() (finish_detached_step does).
+  DetachedBubbles emit_detached(const GridDesc& g, const SolidBoundary& solid, float dt_grid, size_t live);
+  /// add_escaped() with `live` bubbles alive: the air particles as bubbles at rest (same
+  /// filter, cap and ids), returned, not kept; cap refusals are counted (refused_total(),
+  /// and in the next emit_detached's refused_cap).
+  DetachedBubbles escaped_detached(const std::vector<EscapedParticle>& escaped, size_t live);
+  /// Ends a grid step taken elsewhere: time() += dt_grid, the substep counter += substeps
+  /// (the disturbance key), the capped totals += the step's counts.
+  void finish_detached_step(float dt_grid, int substeps, size_t neighbor_capped, size_t slip_capped);
+  /// Substeps taken so far (the disturbance key of the next substep).
+  uint64_t substep_counter() const { return step_; }
+  /// Replaces the bubbles by p with ids (one per bubble) and empty own-reaction trails
+  /// (output of a driver that keeps the bubbles elsewhere; radius range refreshed).
+  void restore_particles(const BubbleParticles& p, std::span<const uint32_t> ids);
+
  private:
   void emit(const GridDesc& g, const SolidBoundary& solid, float dt, BubbleStepStats& st);
+  // emit()'s body: new bubbles into (out, out_ids) while live + out.size() < max_bubbles.
+  void emit_into(const GridDesc& g, const SolidBoundary& solid, float dt, size_t live, BubbleParticles& out,
+                 std::vector<uint32_t>& out_ids, BubbleStepStats& st);
   void substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi, float dt,
                BubbleStepStats& st);
   void remove_flagged(size_t* counter);  // drops bubbles with flag_ set, adds the count

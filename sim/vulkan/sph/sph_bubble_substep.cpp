@@ -71,6 +71,8 @@ DeviceBubbleSubstep::DeviceBubbleSubstep(Context& ctx, const GridDesc& g, const 
       k_apply_(ctx, "sph_bubble_reaction_apply", 2, sizeof(GpuBubbleReaction)),
       k_totals_(ctx, "sph_bubble_sum_totals", 2, sizeof(GpuBubbleScan)),
       k_compact_(ctx, "sph_bubble_compact", 4, sizeof(GpuBubbleScan)),
+      k_clamp_(ctx, "sph_bubble_clamp", 6, sizeof(GpuBubblePass)),
+      k_gather_order_(ctx, "sph_bubble_gather", 3, sizeof(GpuBubbleScan)),
       bins_(ctx),
       scan_(ctx),
       counters_(ctx, BUBBLES_COUNTERS * sizeof(uint32_t)),
@@ -409,6 +411,55 @@ uint32_t DeviceBubbleSubstep::remove_flagged(Stream& s, DeviceBubbles& b) {
     throw NumericalError("bubbles (device): " + std::to_string(c[BUBBLES_COUNTER_NONFINITE]) +
                          " non-finite bubble states after a move");
   return n - b.count;
+}
+
+void DeviceBubbleSubstep::append_bubbles(DeviceBubbles& b, const BubbleParticles& p, std::span<const uint32_t> ids) {
+  const size_t k = p.size();
+  BUBBLES_CHECK_EQ(ids.size(), k);
+  if (k == 0) return;
+  const uint32_t first = b.count;
+  b.reserve(ctx_, uint32_t(first + k));
+  reserve(b.capacity);
+  const std::vector<float>* src[kBubbleFields] = {&p.x,  &p.y,      &p.z,    &p.vx,       &p.vy, &p.vz, &p.radius,
+                                                   &p.mass, &p.density, &p.pressure, &p.fx, &p.fy, &p.fz};
+  for (int f = 0; f < kBubbleFields; ++f)
+    b.field[size_t(f)].upload(src[f]->data(), k * sizeof(float), size_t(first) * sizeof(float));
+  ids_.upload(ids.data(), k * sizeof(uint32_t), size_t(first) * sizeof(uint32_t));
+  const std::vector<float> zero_s(k * BUBBLES_SCRATCH_FLOATS, 0.0f);
+  scratch_.upload(zero_s.data(), zero_s.size() * sizeof(float), size_t(first) * BUBBLES_SCRATCH_FLOATS * sizeof(float));
+  const std::vector<GpuOwnTrail> zero_t(k, GpuOwnTrail{});
+  trail_.upload(zero_t.data(), k * sizeof(GpuOwnTrail), size_t(first) * sizeof(GpuOwnTrail));
+  b.count = uint32_t(first + k);
+  set_radius_constants(first, p.radius);
+}
+
+void DeviceBubbleSubstep::clamp_and_flag_solid(Stream& s, DeviceBubbles& b, const DeviceSolids& solid) {
+  if (b.count == 0) return;
+  GpuBubblePass p{};
+  p.grid = to_gpu(g_);
+  p.n = b.count;
+  p.flags = solid.solid.count() == size_t(g_.res.volume()) ? 1u : 0u;
+  s.dispatch(k_clamp_,
+             {&b[BubbleField::X], &b[BubbleField::Y], &b[BubbleField::Z], &b[BubbleField::Radius],
+              p.flags ? &solid.solid.buf : &dummy_, &keep_},
+             p, groups1d(b.count));
+}
+
+void DeviceBubbleSubstep::gather_buffer(Stream& s, const Buffer& order, Buffer& data, Buffer& tmp, uint32_t n,
+                                        uint32_t stride) {
+  s.dispatch(k_gather_order_, {&order, &data, &tmp}, GpuBubbleScan{n, stride, 0, 0}, groups1d(n));
+  std::swap(data, tmp);  // as compact_buffer: later commands see the reordered data
+}
+
+void DeviceBubbleSubstep::reorder(Stream& s, DeviceBubbles& b, const Buffer& order) {
+  if (b.count == 0) return;
+  const uint32_t n = b.count;
+  if (tmp1_.bytes() != b.field[0].bytes()) tmp1_ = Buffer(ctx_, b.field[0].bytes());
+  for (Buffer& f : b.field) gather_buffer(s, order, f, tmp1_, n, 1);
+  gather_buffer(s, order, ids_, tmp_ids_, n, 1);
+  gather_buffer(s, order, scratch_, tmp_scratch_, n, BUBBLES_SCRATCH_FLOATS);
+  gather_buffer(s, order, trail_, tmp_trail_, n, BUBBLES_TRAIL_WORDS);
+  gather_buffer(s, order, rconst_, tmp_rconst_, n, 2 * BUBBLES_RCONST_DOUBLES);
 }
 
 }  // namespace bubbles::gpu

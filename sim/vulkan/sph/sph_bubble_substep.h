@@ -15,6 +15,9 @@
 ///     integrate; add_reaction_impulses(dt); move; flag_popped; add_reaction_impulses(1);
 ///     remove_flagged (submits, reads the kept count);
 ///   apply_reactions.
+/// Over many grid steps (DeviceBubbleSystem, sph_bubble_system.h) the step starts with
+/// append_bubbles (emitted / escaped), clamp_and_flag_solid + remove_flagged, and the
+/// reorder by the neighbour grid's cell order.
 /// Every function records into a Stream and does not submit, except the ones that return
 /// a host value (they say so).
 ///
@@ -140,8 +143,25 @@ class DeviceBubbleSubstep {
   /// CPU substep does); sets b.count and returns the number removed.
   uint32_t remove_flagged(Stream& s, DeviceBubbles& b);
 
+  // ---- drivers over many grid steps (DeviceBubbleSystem, sph_bubble_system.h) -------------
+  /// Appends the host bubbles p (ids: one per bubble) at [b.count, b.count + p.size()):
+  /// DeviceBubbles fields, ids, zero scratch, an empty trail (OwnTrail{}) and the radius
+  /// constants; grows the buffers as needed and sets b.count. Synchronous uploads: the
+  /// caller submits recorded work on these buffers first.
+  void append_bubbles(DeviceBubbles& b, const BubbleParticles& p, std::span<const uint32_t> ids);
+  /// The start-of-step pass over bubbles added from outside (BubbleSystem::advance): each
+  /// position is clamped into the domain shrunk by the wall margin, and bubbles whose
+  /// clamped cell is an obstacle of solid are flagged for remove_flagged.
+  void clamp_and_flag_solid(Stream& s, DeviceBubbles& b, const DeviceSolids& solid);
+  /// BubbleParticles::reorder(order) of every per-bubble buffer (DeviceBubbles fields, ids,
+  /// scratch, trail, radius constants): record n becomes old record order[n]; order holds
+  /// a permutation of [0, b.count) (uint, e.g. DeviceNeighborGrid::sorted).
+  void reorder(Stream& s, DeviceBubbles& b, const Buffer& order);
+
   // ---- state access (tests, output) ------------------------------------------------------
   const Buffer& ids() const { return ids_; }
+  /// The own-reaction trails (GpuOwnTrail per bubble).
+  const Buffer& trails() const { return trail_; }
   const Buffer& scratch() const { return scratch_; }
   /// BUBBLES_COUNTERS uints (slip-capped, non-finite, kept, s_max bits); zeroed by
   /// reset_reactions.
@@ -151,6 +171,7 @@ class DeviceBubbleSubstep {
  private:
   void bin(Stream& s, const DeviceBubbles& b);
   void compact_buffer(Stream& s, Buffer& data, Buffer& tmp, uint32_t n, uint32_t stride);
+  void gather_buffer(Stream& s, const Buffer& order, Buffer& data, Buffer& tmp, uint32_t n, uint32_t stride);
   Buffer& sized(Buffer& b, size_t bytes);
 
   Context& ctx_;
@@ -158,7 +179,7 @@ class DeviceBubbleSubstep {
   BubbleSystemSettings set_;
   Kernel k_sample_, k_vort_, k_vort_sample_, k_integrate_, k_move_, k_pop_, k_begin_, k_max_speed_;
   Kernel k_prepare_, k_boxsum_, k_gather_, k_apply_, k_totals_;
-  Kernel k_compact_;
+  Kernel k_compact_, k_clamp_, k_gather_order_;
   uint32_t capacity_ = 0;
   Buffer ids_, scratch_, trail_, rconst_;
   DeviceNeighborGrid bins_;  // bubbles by base cell (SPH-PAIR, sph_neighbor_grid.h)

@@ -1,8 +1,13 @@
 #version 450
 // level_set_volume (sim/levelset/level_set.cpp), first pass: sum over cells of
 // 1 - H_eps(phi) in double (smeared Heaviside, Sussman, Smereka & Osher 1994), cells with
-// mask != 0 counting nothing when op.flags = 1; per BUBBLES_REDUCE_CHUNK cells by a fixed
-// tree into partial[op.offset + w]. op.a = eps (m).
+// mask != 0 counting nothing when op.flags & 1; per BUBBLES_REDUCE_CHUNK cells by a fixed
+// tree into partial[op.offset + w] (op.flags & 4: in the CPU's sequential order instead).
+// op.a = eps (m). With op.flags & 2 the sum is of the smeared delta times op.b (the cell
+// volume, per element as the CPU multiplies) instead (smeared_delta: the interface area of Simulation::correct_volume;
+// GLSL has no double sin/cos, and its float ones are not correctly rounded, so both are
+// evaluated here from a double series: the sine rounded to float matches the CPU's sinf to
+// its rounding, the cosine is the CPU's double cos to ~1e-16).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_ARB_gpu_shader_fp64 : require
 #include "layout.h"
@@ -13,21 +18,66 @@ BUBBLES_BUFFER_RO(1, uint, mask);
 BUBBLES_BUFFER_WO(2, double, partial);
 shared double s[BUBBLES_LOCAL_1D];
 const float kPi = 3.14159265358979323846;
-/// smeared_heaviside (level_set.cpp).
+/// sin(x) in double for |x| <= pi: x * (1 - x^2/3! + x^4/5! - ...) to x^25 (the first
+/// dropped term is below 1e-17 for |x| <= pi/2; callers halve larger angles).
+double sin_series(double x) {
+  const double x2 = x * x;
+  double term = x, sum = x;
+  for (int k = 1; k <= 12; ++k) {
+    term *= -x2 / double((2 * k) * (2 * k + 1));
+    sum += term;
+  }
+  return sum;
+}
+/// sin(x), |x| <= pi, via sin x = 2 sin(x/2) cos(x/2), cos(x/2) = 1 - 2 sin^2(x/4).
+double sin_d(double x) {
+  const double s2 = sin_series(0.5 * x), s4 = sin_series(0.25 * x);
+  return 2.0 * s2 * (1.0 - 2.0 * s4 * s4);
+}
+/// cos(x), |x| <= pi: 1 - 2 sin^2(x/2).
+double cos_d(double x) {
+  const double s = sin_series(0.5 * x);
+  return 1.0 - 2.0 * s * s;
+}
+/// smeared_heaviside (level_set.cpp): float arithmetic, the sine as sinf would give it.
 float heaviside(float x, float eps) {
   if (x < -eps) return 0.0;
   if (x > eps) return 1.0;
   precise const float t = x / eps;
-  precise const float h = 0.5 * (1.0 + t + sin(kPi * t) / kPi);
+  precise const float arg = kPi * t;
+  const float sn = float(sin_d(double(arg)));
+  precise const float h = 0.5 * (1.0 + t + sn / kPi);
   return h;
+}
+/// smeared_delta (level_set.cpp): (1 + cos(pi phi/eps)) / (2 eps) inside the band (1/m).
+double delta(float x, float eps) {
+  if (!(abs(x) < eps)) return 0.0;
+  const double pi = 3.14159265358979323846LF;
+  return (1.0 + cos_d(pi * double(x) / double(eps))) / (2.0 * double(eps));
 }
 void main() {
   const uint t = gl_LocalInvocationID.x;
   const uint base = gl_WorkGroupID.x * BUBBLES_REDUCE_CHUNK;
+  const bool area = (op.flags & 2u) != 0u, masked = (op.flags & 1u) != 0u;
+  if ((op.flags & 4u) != 0u) {
+    // The CPU's order (parallel_reduce: one chunk of 4096, summed in index order), so the
+    // sum is bitwise the CPU's: one thread per chunk (these sums run twice per step).
+    if (t != 0u) return;
+    precise double acc = 0.0;
+    for (uint k = 0u; k < BUBBLES_REDUCE_CHUNK; ++k) {
+      const uint n = base + k;
+      if (n >= op.n) break;
+      if (masked && mask[n] != 0u) continue;
+      acc += area ? delta(phi[n], op.a) * double(op.b) : 1.0 - double(heaviside(phi[n], op.a));
+    }
+    partial[op.offset + gl_WorkGroupID.x] = acc;
+    return;
+  }
   precise double acc = 0.0;
   for (uint k = t; k < BUBBLES_REDUCE_CHUNK; k += BUBBLES_LOCAL_1D) {
     const uint n = base + k;
-    if (n < op.n && !(op.flags != 0u && mask[n] != 0u)) acc += 1.0 - double(heaviside(phi[n], op.a));
+    if (n < op.n && !(masked && mask[n] != 0u))
+      acc += area ? delta(phi[n], op.a) * double(op.b) : 1.0 - double(heaviside(phi[n], op.a));
   }
   s[t] = acc;
   barrier();

@@ -56,7 +56,7 @@ struct GpuGridReduce {
   uint scale_hi;  ///< (high word)
   float a;        ///< kernel parameter: dt (forces), eps (volume), near (max speed)
   float b;        ///< kernel parameter: gravity component (forces)
-  uint flags;     ///< kernel parameter: 1 = mask bound and used (volume)
+  uint flags;     ///< 1: mask bound and used (volume); 2: smeared-delta area; 4: CPU order
 };
 #define BUBBLES_GPU_GRID_REDUCE_BYTES 32
 BUBBLES_GPU_ASSERT_SIZE(GpuGridReduce, BUBBLES_GPU_GRID_REDUCE_BYTES)
@@ -70,6 +70,27 @@ struct GpuMaxSpeed {
 #define BUBBLES_GPU_MAX_SPEED_BYTES 64
 BUBBLES_GPU_ASSERT_SIZE(GpuMaxSpeed, BUBBLES_GPU_MAX_SPEED_BYTES)
 BUBBLES_GPU_ASSERT_OFFSET(GpuMaxSpeed, red, 32)
+
+/// One source region stamped into one field (grid_apply_source): kind is Shape::Kind
+/// (BUBBLES_SHAPE_*), a/b/radius as Shape, axis -1 for the level set (min with the SDF) or
+/// the velocity component (faces inside take `value`).
+struct GpuSource {
+  GpuGrid grid;
+  int kind;
+  int axis;
+  float ax, ay, az;
+  float bx, by, bz;
+  float radius;
+  float value;
+  uint pad0, pad1;
+};
+#define BUBBLES_GPU_SOURCE_BYTES 80
+BUBBLES_GPU_ASSERT_SIZE(GpuSource, BUBBLES_GPU_SOURCE_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuSource, kind, 32)
+BUBBLES_GPU_ASSERT_OFFSET(GpuSource, value, 68)
+#define BUBBLES_SHAPE_BOX 0
+#define BUBBLES_SHAPE_SPHERE 1
+#define BUBBLES_SHAPE_CAPSULE 2
 
 #ifdef __cplusplus
 }  // namespace bubbles::gpu

@@ -294,9 +294,15 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
     for (const Source& s : scene.sources) sources_active = sources_active || (float(sim.time_) >= s.start && float(sim.time_) < s.end);
 #ifdef BUBBLES_VK_GRID
     if (true) {
-      // Sources stamp analytic shapes into phi and u: on the host (rare, and only while a
-      // source is active), then gravity and the reactions on the device.
-      if (sources_active) m.on_host(sim, kVel | kPhi, kVel | kPhi, [&] { sim.apply_sources(); });
+      // Sources stamp their regions into phi and u (Simulation::apply_sources), then
+      // gravity and the reactions.
+      if (sources_active) {
+        const float t = float(sim.time_);
+        m.on_device(sim, "sources", kVel | kPhi, kVel | kPhi, [&](gpu::Stream& s) {
+          for (const Source& src : scene.sources)
+            if (t >= src.start && t < src.end) m.grid_kernels->apply_source(s, src.region, src.velocity, m.phi, m.vel);
+        });
+      }
       const double mass = double(m.grid.cell_volume()) * scene.solver.density;
       m.on_device(sim, "forces", kVel | kExt, kVel | kExt, [&](gpu::Stream& s) {
         m.grid_kernels->apply_forces(s, m.vel, m.ext, scene.gravity, dt, mass, m.scalars);
@@ -395,7 +401,25 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
 #endif
       m.on_host(sim, kPhi | kPls, kPhi | kPls, [&] { sim.phase_reinit(); });
   }
-  if (scene.solver.volume_correction) m.on_host(sim, kPhi, kPhi, [&] { sim.correct_volume(); });
+  if (scene.solver.volume_correction) {
+#ifdef BUBBLES_VK_GRID
+    // Simulation::correct_volume: two Newton steps phi += (V - V0) / A, with the volume
+    // and the interface area reduced on the device (two doubles come back per step).
+    const gpu::DeviceMask* exclude = scene.obstacles.empty() ? nullptr : &m.solids.solid;
+    for (int it = 0; it < 2; ++it) {
+      m.on_device(sim, "volume", kPhi, 0, [&](gpu::Stream& s) {
+        m.grid_kernels->level_set_volume(s, m.phi, exclude, m.scalars, 0);
+        m.grid_kernels->interface_area(s, m.phi, &m.solids.solid, m.scalars, 1);
+      });
+      const double v = m.read_double(0), area = m.read_double(1);
+      if (area <= 0) break;
+      const float shift = float((v - sim.initial_volume_) / area);
+      m.on_device(sim, "volume", kPhi, kPhi, [&](gpu::Stream& s) { m.grid_kernels->add_scalar(s, m.phi, shift); });
+    }
+#else
+    m.on_host(sim, kPhi, kPhi, [&] { sim.correct_volume(); });
+#endif
+  }
   // The level set's finiteness: on whichever side holds the current copy.
 #ifdef BUBBLES_VK_GRID
   if (m.host_stale & kPhi) {

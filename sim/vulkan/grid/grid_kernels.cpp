@@ -17,6 +17,9 @@ void split_double(double v, uint& lo, uint& hi) {
   hi = uint(bits >> 32);
 }
 
+/// GpuGridReduce::flags bit: sum in the CPU's order (parallel_reduce), bitwise its result.
+constexpr uint32_t kCpuOrder = 4u;
+
 GpuGridReduce reduce_op(uint n, uint offset = 0, uint slot = 0, double scale = 1.0) {
   GpuGridReduce r{};
   r.n = n;
@@ -49,7 +52,9 @@ GridKernels::GridKernels(Context& ctx, const GridDesc& g)
       max_speed_(ctx, "grid_max_speed_partials", 5, sizeof(GpuMaxSpeed)),
       max_final_(ctx, "grid_reduce_max_final", 2, sizeof(GpuGridReduce)),
       nonfinite_(ctx, "grid_count_nonfinite", 2, sizeof(GpuGridReduce)),
-      volume_(ctx, "grid_level_set_volume_partials", 3, sizeof(GpuGridReduce)) {
+      volume_(ctx, "grid_level_set_volume_partials", 3, sizeof(GpuGridReduce)),
+      add_scalar_(ctx, "grid_add_scalar", 1, sizeof(GpuVectorOp)),
+      source_(ctx, "grid_apply_source", 1, sizeof(GpuSource)) {
   size_t most = DeviceField::count_of(g.res);
   for (int a = 0; a < 3; ++a) most = std::max(most, DeviceField::count_of(g.face_res(a)));
   partial_stride_ = chunks(most);
@@ -146,8 +151,11 @@ void GridKernels::extrapolate_into_solids(Stream& s, const DeviceSolids& solids,
   extend_rings(s, field, cell_known_a_, cell_known_b_, layers, /*zero_unreached=*/false, /*result_in_known=*/false);
 }
 
-void GridKernels::sum_final(Stream& s, uint32_t partials, uint32_t offset, uint32_t slot, double scale, Buffer& out) {
-  s.dispatch(sum_final_, {&partials_, &out}, reduce_op(partials, offset, slot, scale), 1);
+void GridKernels::sum_final(Stream& s, uint32_t partials, uint32_t offset, uint32_t slot, double scale, Buffer& out,
+                            uint32_t flags) {
+  GpuGridReduce op = reduce_op(partials, offset, slot, scale);
+  op.flags = flags;
+  s.dispatch(sum_final_, {&partials_, &out}, op, 1);
 }
 
 void GridKernels::apply_forces(Stream& s, DeviceMac& u, DeviceMac& ext, Vec3f gravity, float dt, double face_mass,
@@ -187,15 +195,50 @@ void GridKernels::count_nonfinite(Stream& s, const DeviceMac& u, Buffer& out) {
   for (int a = 0; a < 3; ++a) s.dispatch(nonfinite_, {&u[a].buf, &out}, reduce_op(u[a].count_u32()), chunks(u[a].count()));
 }
 
-void GridKernels::level_set_volume(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out) {
-  BUBBLES_CHECK(out.bytes() >= sizeof(double));
+void GridKernels::level_set_volume(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out,
+                                   uint32_t slot) {
+  BUBBLES_CHECK(out.bytes() >= (slot + 1) * sizeof(double));
   if (solid) BUBBLES_CHECK(solid->res == phi.res);
   GpuGridReduce op = reduce_op(phi.count_u32());
   op.a = kHeavisideHalfWidthCells * grid_.dx;
-  op.flags = solid ? 1u : 0u;
+  op.flags = (solid ? 1u : 0u) | kCpuOrder;
   const uint32_t groups = chunks(phi.count());
   s.dispatch(volume_, {&phi.buf, solid ? &solid->buf : &phi.buf, &partials_}, op, groups);
-  sum_final(s, groups, 0, 0, double(grid_.cell_volume()), out);
+  sum_final(s, groups, 0, slot, double(grid_.cell_volume()), out, kCpuOrder);
+}
+
+void GridKernels::interface_area(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out,
+                                 uint32_t slot) {
+  BUBBLES_CHECK(out.bytes() >= (slot + 1) * sizeof(double));
+  if (solid) BUBBLES_CHECK(solid->res == phi.res);
+  GpuGridReduce op = reduce_op(phi.count_u32(), partial_stride_);
+  op.a = kHeavisideHalfWidthCells * grid_.dx;
+  op.b = grid_.cell_volume();  // per element, as the CPU multiplies
+  op.flags = (solid ? 1u : 0u) | 2u | kCpuOrder;
+  const uint32_t groups = chunks(phi.count());
+  s.dispatch(volume_, {&phi.buf, solid ? &solid->buf : &phi.buf, &partials_}, op, groups);
+  sum_final(s, groups, partial_stride_, slot, 1.0, out, kCpuOrder);
+}
+
+void GridKernels::add_scalar(Stream& s, DeviceField& f, float shift) {
+  s.dispatch(add_scalar_, {&f.buf}, GpuVectorOp{f.count_u32(), shift, 0.0f, 0}, groups_for(f.count(), BUBBLES_LOCAL_1D));
+}
+
+void GridKernels::apply_source(Stream& s, const Shape& region, Vec3f velocity, DeviceField& phi, DeviceMac& u) {
+  GpuSource p{};
+  p.grid = gg_;
+  p.kind = region.kind == Shape::Kind::Sphere ? BUBBLES_SHAPE_SPHERE
+                                              : (region.kind == Shape::Kind::Capsule ? BUBBLES_SHAPE_CAPSULE : BUBBLES_SHAPE_BOX);
+  p.ax = region.a.x, p.ay = region.a.y, p.az = region.a.z;
+  p.bx = region.b.x, p.by = region.b.y, p.bz = region.b.z;
+  p.radius = region.radius;
+  p.axis = -1;
+  s.dispatch(source_, {&phi.buf}, p, groups_for(phi.count(), BUBBLES_LOCAL_1D));
+  for (int a = 0; a < 3; ++a) {
+    p.axis = a;
+    p.value = velocity[a];
+    s.dispatch(source_, {&u[a].buf}, p, groups_for(u[a].count(), BUBBLES_LOCAL_1D));
+  }
 }
 
 }  // namespace bubbles::gpu

@@ -12,6 +12,7 @@
 #include "shaders/layout.h"
 #include "sim/grid/advection.h"
 #include "sim/scene/scene.h"
+#include "sim/scene/shapes.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/vulkan_context.h"
 
@@ -58,7 +59,16 @@ class GridKernels {
   void count_nonfinite(Stream& s, const DeviceMac& u, Buffer& out);
   /// Mirrors level_set_volume (sim/levelset/level_set.h): volume (m^3) of phi < 0 by the
   /// smeared Heaviside, cells with solid != 0 counting nothing; a double into out[0].
-  void level_set_volume(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out);
+  void level_set_volume(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out, uint32_t slot = 0);
+  /// The interface area (m^2) of Simulation::correct_volume: sum over cells of
+  /// smeared_delta(phi, 1.5 dx) dx^3, cells with solid != 0 counting nothing; a double
+  /// into out[slot]. The cosine is float on the device (double on the CPU).
+  void interface_area(Stream& s, const DeviceField& phi, const DeviceMask* solid, Buffer& out, uint32_t slot);
+  /// f += shift on every element (the level-set shift of correct_volume).
+  void add_scalar(Stream& s, DeviceField& f, float shift);
+  /// Simulation::apply_sources for one region: phi = min(phi, region SDF) at cell centres,
+  /// u_a = velocity_a on faces whose centre is inside the region.
+  void apply_source(Stream& s, const Shape& region, Vec3f velocity, DeviceField& phi, DeviceMac& u);
 
   const GridDesc& grid() const { return grid_; }
 
@@ -68,11 +78,13 @@ class GridKernels {
                   const OpenBoundaryValue* outside);
   void extend_rings(Stream& s, DeviceField& f, Buffer& known, Buffer& other, int layers, bool zero_unreached,
                     bool result_in_known);
-  void sum_final(Stream& s, uint32_t partials, uint32_t offset, uint32_t slot, double scale, Buffer& out);
+  void sum_final(Stream& s, uint32_t partials, uint32_t offset, uint32_t slot, double scale, Buffer& out,
+                 uint32_t flags = 0);
   Context& ctx_;
   GridDesc grid_;
   GpuGrid gg_;
   Kernel sl_, mac_, enforce_, ring_, known_, forces_, sum_final_, max_speed_, max_final_, nonfinite_, volume_;
+  Kernel add_scalar_, source_;
   Buffer partials_;                // doubles (or floats): 3 reductions of the largest array
   uint32_t partial_stride_ = 0;    // partials per reduction slot
   Buffer ring_tmp_, cell_known_a_, cell_known_b_;

@@ -21,6 +21,7 @@
 #include "sim/grid/advection.h"
 #include "sim/grid/extrapolation.h"
 #include "sim/levelset/level_set.h"
+#include "sim/scene/shapes.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/grid/grid_kernels.h"
 #include "tests/vulkan/vulkan_test_context.h"
@@ -369,6 +370,81 @@ TEST_F(GridKernelsTest, LevelSetVolumeMatchesCpuWithAndWithoutSolidMask) {
     EXPECT_NEAR(read_double(out), want, 1e-6 * want) << (masked ? "masked" : "unmasked");
     std::printf("[ parity ] level_set_volume %-8s cpu %.12g device %.12g\n", masked ? "masked" : "", want,
                 read_double(out));
+  }
+}
+
+TEST_F(GridKernelsTest, InterfaceAreaAndShiftMatchCpuVolumeCorrectionTerms) {
+  // Simulation::correct_volume's pieces: area = sum smeared_delta(phi) dx^3 over
+  // non-solid cells (double on the CPU; the device's cosine is float: ~1e-7 per band
+  // cell, 1e-6 of the total), then phi += shift (one float add: exact).
+  const GridDesc& g = sc_.g;
+  DeviceField phi = upload(sc_.phi);
+  const DeviceSolids solids(*ctx_, g, sc_.solids);
+  const double eps = kHeavisideHalfWidthCells * g.dx;
+  double want = 0;
+  for (size_t n = 0; n < sc_.phi.count(); ++n)
+    if (!sc_.solids.solid[n]) want += smeared_delta(sc_.phi[n], eps) * double(g.cell_volume());
+  ASSERT_GT(want, 0.0);
+  Buffer out(*ctx_, 2 * sizeof(double));
+  Stream s(*ctx_);
+  k_->interface_area(s, phi, &solids.solid, out, 1);
+  k_->add_scalar(s, phi, 0.37f * g.dx);
+  s.submit();
+  EXPECT_NEAR(read_double(out, 1), want, 1e-6 * want);
+  Array3f shifted = sc_.phi;
+  for (size_t n = 0; n < shifted.count(); ++n) shifted[n] += 0.37f * g.dx;
+  const Array3f got = phi.read();
+  for (size_t n = 0; n < got.count(); ++n) ASSERT_EQ(got[n], shifted[n]) << n;
+  std::printf("[ parity ] interface_area cpu %.12g device %.12g\n", want, read_double(out, 1));
+}
+
+TEST_F(GridKernelsTest, ApplySourceMatchesShapeSdfForEveryShapeKind) {
+  // Simulation::apply_sources: phi = min(phi, sdf) at cell centres, u_a = v_a on faces
+  // whose centre is inside. The SDFs repeat Shape::sdf's operations, so phi agrees to
+  // the rounding of sqrt (exact on lavapipe; 1e-6 dx allowed) and the stamped faces are
+  // the same except where |sdf| is below that rounding.
+  const GridDesc& g = sc_.g;
+  const Vec3f ext = g.extent();
+  const Vec3f c = g.origin + ext * 0.5f;
+  const Shape shapes[] = {Shape::box(c - ext * 0.2f, c + Vec3f(0.1f, 0.05f, 0.15f)), Shape::sphere(c, 0.3f * ext.y),
+                          Shape::capsule(c - Vec3f(0.4f, 0.1f, 0.0f), c + Vec3f(0.3f, 0.2f, 0.1f), 0.12f)};
+  const Vec3f v(0.4f, -1.25f, 0.3f);
+  for (const Shape& sh : shapes) {
+    Array3f phi = sc_.phi;
+    MacVelocity u = sc_.vel;
+    for (int k = 0; k < g.res.z; ++k)
+      for (int j = 0; j < g.res.y; ++j)
+        for (int i = 0; i < g.res.x; ++i) phi(i, j, k) = std::min(phi(i, j, k), sh.sdf(g.cell_center(i, j, k)));
+    size_t inside = 0, near = 0;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3i fr = g.face_res(a);
+      for (int k = 0; k < fr.z; ++k)
+        for (int j = 0; j < fr.y; ++j)
+          for (int i = 0; i < fr.x; ++i) {
+            const float d = sh.sdf(g.face_center(a, i, j, k));
+            if (d < 0.0f) u[a](i, j, k) = v[a], ++inside;
+          }
+    }
+    DeviceField dphi = upload(sc_.phi);
+    DeviceMac du = upload(sc_.vel);
+    Stream s(*ctx_);
+    k_->apply_source(s, sh, v, dphi, du);
+    s.submit();
+    expect_field_near(phi, dphi.read(), "apply_source phi");
+    for (int a = 0; a < 3; ++a) {
+      const Array3f got = du[a].read();
+      const Vec3i fr = g.face_res(a);
+      for (int k = 0; k < fr.z; ++k)
+        for (int j = 0; j < fr.y; ++j)
+          for (int i = 0; i < fr.x; ++i) {
+            if (got(i, j, k) == u[a](i, j, k)) continue;
+            ASSERT_LT(std::fabs(sh.sdf(g.face_center(a, i, j, k))), 1e-6f * g.dx) << "face " << a << " " << i << "," << j << "," << k;
+            ++near;
+          }
+    }
+    EXPECT_GT(inside, 100u) << "the region must cover faces";
+    std::printf("[ parity ] apply_source kind %d: %zu faces inside, %zu differ at |sdf| < 1e-6 dx\n", int(sh.kind),
+                inside, near);
   }
 }
 

@@ -8,3 +8,7 @@ foreach(family ${BUBBLES_VULKAN_FAMILIES})
     add_subdirectory(${family})
   endif()
 endforeach()
+
+# The whole step on the device against the CPU backend (issue 6's parity target).
+bubbles_test(vulkan_stepper_test LABELS validation SOURCES stepper_test.cpp
+  DEPS bubbles_validation bubbles_solver nlohmann_json::nlohmann_json)

@@ -212,8 +212,9 @@ std::vector<std::string> DeviceStepper::take_device_phases() { return std::excha
 double DeviceStepper::take_transfer_bytes() { return std::exchange(impl_->bytes, 0.0); }
 
 void DeviceStepper::sync_to_host(Simulation& sim) {
-  // The valid-face masks are scratch of the step, not state anyone reads between steps.
-  impl_->need_host(sim, kAll & ~kFaceValid);
+  // The valid-face masks and the external forces (zeroed by every force phase) are
+  // scratch of the step, not state anyone reads between steps.
+  impl_->need_host(sim, kAll & ~(kFaceValid | kExt));
 }
 
 double DeviceStepper::max_speed(Simulation& sim) {

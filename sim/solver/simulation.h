@@ -95,7 +95,9 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const GridDesc& grid() const { return grid_; }
   const SolidBoundary& solids() const { return solids_; }
-  /// Water level set (m), cell-centred, negative inside water.
+  /// Water level set (m), cell-centred, negative inside water. On the Vulkan backend the
+  /// state accessors return the host copies of the last sync_to_host() (every frame's
+  /// end), and writes through them are not seen by the device.
   const Array3f& phi() const { return phi_; }
   Array3f& phi() { return phi_; }
   /// Face velocities (m/s).

@@ -27,5 +27,5 @@ endif()
 
 add_executable(bubbles main.cpp)
 target_link_libraries(bubbles PRIVATE bubbles_cli CLI11::CLI11 bubbles_warnings)
-target_compile_definitions(bubbles PRIVATE BUBBLES_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bubbles PRIVATE BUBBLES_VERSION="${PROJECT_VERSION}" BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS bubbles RUNTIME DESTINATION bin)

@@ -224,3 +224,79 @@ std::string kernel_bench_text(const nlohmann::json& r) {
 }
 
 }  // namespace bubbles
+
+// ---- bench step -----------------------------------------------------------------------
+
+#include "sim/scene/scene_loader.h"
+#include "sim/solver/simulation.h"
+#include "sim/sph/bubble_system.h"
+
+namespace bubbles {
+
+nlohmann::json run_step_benchmark(const std::string& scene_path, const std::string& device, int64_t bubbles,
+                                  int steps) {
+  if (device != "cpu" && device != "vulkan")
+    throw InputError("", 0, "--device", "unknown device '" + device + "'", "cpu|vulkan");
+  const Backend backend = resolve_backend(device);
+  Scene scene = load_scene_file(scene_path);
+  const float dx = scene.domain.dx;
+  if (bubbles > 0) {
+    // All of them in the first step: an emitter whose window is the first microsecond
+    // (count = rate x time inside the window), uniform over the lower half of the domain.
+    BubbleSystemSettings& bs = scene.bubbles.system;
+    scene.bubbles.enabled = true;
+    bs.max_bubbles = std::max<size_t>(bs.max_bubbles, size_t(bubbles));
+    BubbleEmitter e;
+    const Vec3f lo = scene.domain.min, hi = scene.domain.max;
+    e.lo = lo + Vec3f(2.0f * dx);
+    e.hi = Vec3f(hi.x - 2.0f * dx, lo.y + 0.5f * (hi.y - lo.y), hi.z - 2.0f * dx);
+    if (scene.domain.slab()) e.lo.z = lo.z, e.hi.z = hi.z;
+    e.r_min = scene.bubbles.radius_min > 0 ? scene.bubbles.radius_min : 0.3f * dx;
+    e.r_max = scene.bubbles.radius_max > 0 ? scene.bubbles.radius_max : 0.8f * dx;
+    constexpr float kWindow = 1e-6f;  // s
+    e.end = kWindow;
+    e.rate = float(double(bubbles) / double(kWindow));
+    bs.emitters = {e};
+  }
+  Stopwatch setup;
+  Simulation sim(scene, backend);
+  const double setup_s = setup.seconds();
+  Stopwatch first;
+  sim.step(sim.stable_dt());  // emits the bubbles
+  const double first_s = first.seconds();
+  std::vector<double> t;
+  for (int k = 0; k < steps; ++k) {
+    const double dt = sim.stable_dt();
+    Stopwatch w;
+    sim.step(dt);
+    t.push_back(w.seconds());
+  }
+  const Simulation::DeviceUsage usage = sim.take_device_usage();  // the timed steps' traffic
+  sim.sync_to_host();
+  std::vector<double> sorted = t;
+  std::sort(sorted.begin(), sorted.end());
+  nlohmann::json j;
+  j["benchmark"] = "step";
+  j["scene"] = scene_path;
+  j["device"] = backend_name(backend);
+  j["device_name"] = backend_device_name(backend);
+  j["res"] = {scene.domain.res.x, scene.domain.res.y, scene.domain.res.z};
+  j["cells"] = scene.domain.res.volume();
+  j["bubbles_requested"] = bubbles;
+  j["bubbles_live"] = sim.bubbles() ? sim.bubbles()->particles().size() : 0;
+  j["setup_seconds"] = setup_s;
+  j["first_step_seconds"] = first_s;
+  j["step_seconds"] = t;
+  j["median_step_seconds"] = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  j["device_phases"] = usage.phases;
+  j["transfer_bytes_per_step"] = usage.transfer_bytes / double(std::max(1, steps));
+  return j;
+}
+
+std::string step_bench_text(const nlohmann::json& r) {
+  std::ostringstream s;
+  for (const auto& [k, v] : r.items()) s << k << ": " << v.dump() << "\n";
+  return s.str();
+}
+
+}  // namespace bubbles

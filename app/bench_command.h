@@ -49,3 +49,18 @@ nlohmann::json run_kernel_benchmark(const std::string& device, const std::vector
 std::string kernel_bench_text(const nlohmann::json& result);
 
 }  // namespace bubbles
+
+namespace bubbles {
+
+/// `bubbles bench step`: wall seconds per whole grid step (bubbles, advection, forces,
+/// projection, extrapolation, level set, reinitialisation) of `scene_path` on `device`
+/// ("cpu" or "vulkan"), with `bubbles` bubbles emitted in the first step (uniform in the
+/// lower half of the domain, the scene's radii), then `steps` timed steps. Issue 6's GPU
+/// goal is this on scenes/rising_bubbles.toml (128 x 256 x 128) with 100 000 bubbles.
+nlohmann::json run_step_benchmark(const std::string& scene_path, const std::string& device, int64_t bubbles,
+                                  int steps);
+
+/// The step benchmark's JSON as "key: value" lines.
+std::string step_bench_text(const nlohmann::json& result);
+
+}  // namespace bubbles

@@ -1,6 +1,7 @@
 // The `bubbles` command: parses flags with CLI11 and calls sim/ (thin by design).
 // Exit codes: 0 done, 1 failure while running, 2 bad input (scene, flags, cache).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <string>
@@ -152,6 +153,20 @@ int cli_main(int argc, char** argv) {
   bench_render->add_flag("--no-frame", render_bench_no_frame, "skip the full frame");
   bench_render->add_flag("--no-voxel", render_bench_no_voxel, "skip the OpenVDB voxel baseline");
   bench_render->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
+  CLI::App* bench_step = bench->add_subcommand("step", "wall seconds per whole grid step of a scene with N "
+                                                       "bubbles, on the CPU path or the Vulkan device");
+  std::string step_scene, step_device = "vulkan";
+  int64_t step_bubbles = 100000;
+  int step_steps = 3;
+  bench_step->add_option("--scene", step_scene, "scene file (default: scenes/rising_bubbles.toml, 128x256x128)");
+  bench_step->add_option("--device", step_device, "cpu or vulkan")->capture_default_str();
+  bench_step->add_option("--bubbles", step_bubbles, "bubbles emitted in the first step")
+      ->check(CLI::Range(int64_t(0), int64_t(100000000)))
+      ->capture_default_str();
+  bench_step->add_option("--steps", step_steps, "timed steps after the first")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_step->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
   CLI::App* bench_kernels = bench->add_subcommand("kernels", "per-kernel time and bandwidth of the Vulkan kernel "
                                                              "families, on the CPU path or the device");
   std::string kernels_device = "vulkan", kernels_families;
@@ -221,6 +236,18 @@ int cli_main(int argc, char** argv) {
         run_sph_benchmark(parse_bubble_counts(counts_text), sph_repeats, sph_substeps, per_cell);
     if (bench_json) std::cout << result.dump(2) << "\n";
     else std::cout << sph_bench_text(result);
+    return kExitOk;
+  }
+  if (bench_step->parsed()) {
+    if (step_scene.empty()) {
+      step_scene = "scenes/rising_bubbles.toml";
+#ifdef BUBBLES_SOURCE_DIR
+      if (!std::filesystem::exists(step_scene)) step_scene = std::string(BUBBLES_SOURCE_DIR) + "/" + step_scene;
+#endif
+    }
+    const nlohmann::json result = run_step_benchmark(step_scene, step_device, step_bubbles, step_steps);
+    if (bench_json) std::cout << result.dump(2) << "\n";
+    else std::cout << step_bench_text(result);
     return kExitOk;
   }
   if (bench_kernels->parsed()) {

@@ -185,6 +185,23 @@ TEST(Cli, LostVulkanDeviceEndsTheRunKeepingTheFinishedFrames) {
   EXPECT_TRUE(seen_partial) << "no injected loss fell after the first frame";
 }
 
+TEST(Cli, BenchStepTimesWholeStepsWithTheRequestedBubbles) {
+  TestDir dir;
+  write_text(dir / "tiny.toml", kTinyScene);
+  const Result r = run_bubbles(dir, "bench step --scene tiny.toml --bubbles 50 --steps 2 --device cpu --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("device"), "cpu");
+  EXPECT_EQ(j.at("step_seconds").size(), 2u);
+  EXPECT_GT(j.at("median_step_seconds").get<double>(), 0.0);
+  // 50 emitted over the lower half of the slab: those in the dam's water stay, those in
+  // air pop at once (the dam fills 3/8 of the width).
+  EXPECT_GT(j.at("bubbles_live").get<int>(), 5);
+  EXPECT_LE(j.at("bubbles_live").get<int>(), 50);
+  EXPECT_EQ(j.at("bubbles_requested"), 50);
+  EXPECT_EQ(run_bubbles(dir, "bench step --scene tiny.toml --device quantum").exit_code, 2);
+}
+
 TEST(Cli, VulkanDeviceRunsTheSceneAndRecordsTheBackend) {
   TestDir dir;
   write_text(dir / "tiny.toml", kTinyScene);

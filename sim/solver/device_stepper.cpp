@@ -279,9 +279,13 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
   {
     ScopedPhase p(phases, "advect");
 #ifdef BUBBLES_VK_GRID
-    if (free_surface) {
+    if (true) {
       m.on_device(sim, "advect", kVel | kPhi, kVel, [&](gpu::Stream& s) {
-        m.grid_kernels->advect_velocity(s, m.vel, dt, scene.solver.advection, m.vel, m.vel_tmp, m.vel_scratch, &m.phi);
+        if (free_surface)
+          m.grid_kernels->advect_velocity(s, m.vel, dt, scene.solver.advection, m.vel, m.vel_tmp, m.vel_scratch,
+                                          &m.phi);
+        else
+          m.grid_kernels->advect_two_phase_velocity(s, m.vel, dt, scene.solver.advection, m.phi, m.solids, m.vel_tmp);
         std::swap(m.vel, m.vel_tmp);
         m.grid_kernels->enforce_solid_velocity(s, m.solids, m.vel);
       });

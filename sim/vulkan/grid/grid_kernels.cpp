@@ -54,7 +54,9 @@ GridKernels::GridKernels(Context& ctx, const GridDesc& g)
       nonfinite_(ctx, "grid_count_nonfinite", 2, sizeof(GpuGridReduce)),
       volume_(ctx, "grid_level_set_volume_partials", 3, sizeof(GpuGridReduce)),
       add_scalar_(ctx, "grid_add_scalar", 1, sizeof(GpuVectorOp)),
-      source_(ctx, "grid_apply_source", 1, sizeof(GpuSource)) {
+      source_(ctx, "grid_apply_source", 1, sizeof(GpuSource)),
+      phase_faces_(ctx, "grid_phase_faces", 3, sizeof(GpuSource)),
+      select_(ctx, "grid_select_faces", 3, sizeof(GpuVectorOp)) {
   size_t most = DeviceField::count_of(g.res);
   for (int a = 0; a < 3; ++a) most = std::max(most, DeviceField::count_of(g.face_res(a)));
   partial_stride_ = chunks(most);
@@ -218,6 +220,47 @@ void GridKernels::interface_area(Stream& s, const DeviceField& phi, const Device
   const uint32_t groups = chunks(phi.count());
   s.dispatch(volume_, {&phi.buf, solid ? &solid->buf : &phi.buf, &partials_}, op, groups);
   sum_final(s, groups, partial_stride_, slot, 1.0, out, kCpuOrder);
+}
+
+struct GridKernels::TwoPhaseScratch {
+  DeviceMac side_vel, side_out, scratch;
+  std::array<DeviceMask, 3> keep, side;
+  DeviceField neg_phi;
+  TwoPhaseScratch(Context& ctx, const GridDesc& g)
+      : side_vel(ctx, g), side_out(ctx, g), scratch(ctx, g), neg_phi(ctx, g.res) {
+    for (int a = 0; a < 3; ++a) {
+      keep[size_t(a)] = DeviceMask(ctx, g.face_res(a));
+      side[size_t(a)] = DeviceMask(ctx, g.face_res(a));
+    }
+  }
+};
+
+GridKernels::~GridKernels() = default;
+
+void GridKernels::advect_two_phase_velocity(Stream& s, const DeviceMac& vel, float dt, AdvectionScheme scheme,
+                                            const DeviceField& phi, const DeviceSolids& solids, DeviceMac& out) {
+  if (!two_phase_) two_phase_ = std::make_unique<TwoPhaseScratch>(ctx_, grid_);
+  TwoPhaseScratch& t = *two_phase_;
+  // -phi once: MacCormack's fallback band seen from the air.
+  s.dispatch(select_, {&phi.buf, &phi.buf, &t.neg_phi.buf}, GpuVectorOp{phi.count_u32(), 0.0f, 1.0f, 0},
+             groups_for(phi.count(), BUBBLES_LOCAL_1D));
+  for (int liquid = 1; liquid >= 0; --liquid) {
+    GpuSource p{};
+    p.grid = gg_;
+    p.kind = liquid;
+    for (int a = 0; a < 3; ++a) {
+      s.copy(vel[a].buf, t.side_vel[a].buf);
+      p.axis = a;
+      s.dispatch(phase_faces_, {&phi.buf, &t.keep[size_t(a)].buf, &t.side[size_t(a)].buf}, p,
+                 groups_for(vel[a].count(), BUBBLES_LOCAL_1D));
+    }
+    extrapolate_velocity(s, t.side_vel, t.side, kTwoPhaseSideLayers);
+    enforce_solid_velocity(s, solids, t.side_vel);
+    advect_velocity(s, vel, dt, scheme, t.side_vel, t.side_out, t.scratch, liquid ? &phi : &t.neg_phi);
+    for (int a = 0; a < 3; ++a)
+      s.dispatch(select_, {&t.side_out[a].buf, &t.keep[size_t(a)].buf, &out[a].buf},
+                 GpuVectorOp{out[a].count_u32(), 0.0f, 0.0f, 0}, groups_for(out[a].count(), BUBBLES_LOCAL_1D));
+  }
 }
 
 void GridKernels::add_scalar(Stream& s, DeviceField& f, float shift) {

@@ -7,6 +7,7 @@
 /// caller reads when it needs the value. Shaders: shaders/grid/, layouts:
 /// shaders/layout/grid.h. Index spaces as on the CPU (cells, faces of axis a).
 #include <array>
+#include <memory>
 #include <cstdint>
 
 #include "shaders/layout.h"
@@ -23,6 +24,7 @@ class GridKernels {
   /// Builds the family's pipelines and scratch buffers (partials, ring masks) for grid g;
   /// every array passed later must have g's cell or face sizes.
   GridKernels(Context& ctx, const GridDesc& g);
+  ~GridKernels();
 
   /// Mirrors advect_velocity (sim/grid/advection.h): `in` advected through `vel` for
   /// dt (s) into `out`; MacCormack uses `scratch` for the forward step, clamps to the
@@ -35,6 +37,15 @@ class GridKernels {
   /// open wall take outside->value.
   void advect_cell_field(Stream& s, const DeviceMac& vel, float dt, AdvectionScheme scheme, const DeviceField& in,
                          DeviceField& out, DeviceField& scratch, const OpenBoundaryValue* outside);
+  /// Simulation::advect_two_phase_velocity (two-phase model): per phase, water then air,
+  /// the velocity extended kTwoPhaseSideLayers rings across the interface and advected
+  /// through `vel` (MacCormack's surface fallback seen from that phase: phi for water,
+  /// -phi for air), kept on that phase's faces, into `out`. Scratch is owned here.
+  void advect_two_phase_velocity(Stream& s, const DeviceMac& vel, float dt, AdvectionScheme scheme,
+                                 const DeviceField& phi, const DeviceSolids& solids, DeviceMac& out);
+  /// Rings the two-phase advection extends each phase by (MacCormack's stencil reaches 2
+  /// cells beyond the face), as Simulation::advect_two_phase_velocity.
+  static constexpr int kTwoPhaseSideLayers = 3;
   /// Mirrors enforce_solid_velocity: blocked faces (solid walls, faces next to obstacle
   /// cells) of u set to 0 m/s.
   void enforce_solid_velocity(Stream& s, const DeviceSolids& solids, DeviceMac& u);
@@ -84,7 +95,9 @@ class GridKernels {
   GridDesc grid_;
   GpuGrid gg_;
   Kernel sl_, mac_, enforce_, ring_, known_, forces_, sum_final_, max_speed_, max_final_, nonfinite_, volume_;
-  Kernel add_scalar_, source_;
+  Kernel add_scalar_, source_, phase_faces_, select_;
+  struct TwoPhaseScratch;
+  std::unique_ptr<TwoPhaseScratch> two_phase_;
   Buffer partials_;                // doubles (or floats): 3 reductions of the largest array
   uint32_t partial_stride_ = 0;    // partials per reduction slot
   Buffer ring_tmp_, cell_known_a_, cell_known_b_;

@@ -20,6 +20,7 @@
 #include "sim/core/rng.h"
 #include "sim/grid/advection.h"
 #include "sim/grid/extrapolation.h"
+#include "sim/grid/two_phase.h"
 #include "sim/levelset/level_set.h"
 #include "sim/scene/shapes.h"
 #include "sim/vulkan/device_grid.h"
@@ -445,6 +446,41 @@ TEST_F(GridKernelsTest, ApplySourceMatchesShapeSdfForEveryShapeKind) {
     EXPECT_GT(inside, 100u) << "the region must cover faces";
     std::printf("[ parity ] apply_source kind %d: %zu faces inside, %zu differ at |sdf| < 1e-6 dx\n", int(sh.kind),
                 inside, near);
+  }
+}
+
+TEST_F(GridKernelsTest, TwoPhaseVelocityAdvectionMatchesTheCpuSequence) {
+  // Simulation::advect_two_phase_velocity, step by step with the public CPU functions:
+  // per phase (water, air) extend kTwoPhaseSideLayers rings, enforce the solids, advect
+  // with the phase's own level set (phi, -phi) and keep that phase's faces.
+  const GridDesc& g = sc_.g;
+  for (AdvectionScheme scheme : {AdvectionScheme::SemiLagrangian, AdvectionScheme::MacCormack}) {
+    std::array<Array3u8, 3> liquid, side;
+    mark_liquid_faces(g, sc_.phi, liquid);
+    MacVelocity want(g), side_vel, side_out(g), scratch(g);
+    Array3f neg = sc_.phi;
+    for (size_t n = 0; n < neg.count(); ++n) neg[n] = -neg[n];
+    for (int l = 1; l >= 0; --l) {
+      side_vel = sc_.vel;
+      for (int a = 0; a < 3; ++a) {
+        side[size_t(a)].resize(g.face_res(a), 0);
+        for (size_t n = 0; n < side[size_t(a)].count(); ++n) side[size_t(a)][n] = liquid[size_t(a)][n] == l ? 1 : 0;
+      }
+      extrapolate_velocity(side_vel, side, GridKernels::kTwoPhaseSideLayers);
+      enforce_solid_velocity(g, sc_.solids, side_vel);
+      advect_velocity(g, sc_.vel, sc_.dt, scheme, side_vel, side_out, scratch, l ? &sc_.phi : &neg);
+      for (int a = 0; a < 3; ++a)
+        for (size_t n = 0; n < want[a].count(); ++n)
+          if (liquid[size_t(a)][n] == l) want[a][n] = side_out[a][n];
+    }
+    const DeviceMac vel = upload(sc_.vel);
+    const DeviceField phi = upload(sc_.phi);
+    const DeviceSolids solids(*ctx_, g, sc_.solids);
+    DeviceMac out(*ctx_, g);
+    Stream s(*ctx_);
+    k_->advect_two_phase_velocity(s, vel, sc_.dt, scheme, phi, solids, out);
+    s.submit();
+    expect_mac_near(want, out, scheme == AdvectionScheme::MacCormack ? "two-phase advect MC" : "two-phase advect SL");
   }
 }
 

@@ -342,14 +342,17 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
   {
     ScopedPhase p(phases, "extrapolate");
 #ifdef BUBBLES_VK_GRID
-    if (free_surface) {
-      // The valid faces come from the projection that ran: the device's, or the host's.
-      if (!projected_on_device) {
+    if (true) {
+      // Free surface: the valid faces come from the projection that ran (the device's, or
+      // the host's), and the velocity is extended from them. Two-phase: solved everywhere.
+      if (free_surface && !projected_on_device) {
         sim.face_valid_ = sim.projection_->face_valid();
         m.device_stale |= kFaceValid;
       }
-      m.on_device(sim, "extrapolate", kVel | kFaceValid, kVel | kFaceValid, [&](gpu::Stream& s) {
-        m.grid_kernels->extrapolate_velocity(s, m.vel, m.face_valid, scene.solver.extrapolation_layers);
+      const unsigned groups = free_surface ? kVel | kFaceValid : kVel;
+      m.on_device(sim, "extrapolate", groups, groups, [&](gpu::Stream& s) {
+        if (free_surface)
+          m.grid_kernels->extrapolate_velocity(s, m.vel, m.face_valid, scene.solver.extrapolation_layers);
         m.grid_kernels->enforce_solid_velocity(s, m.solids, m.vel);
         m.grid_kernels->count_nonfinite(s, m.vel, m.counts);
       });

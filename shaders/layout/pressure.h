@@ -94,6 +94,24 @@ struct GpuCoarsest {
 #define BUBBLES_GPU_COARSEST_BYTES 32
 BUBBLES_GPU_ASSERT_SIZE(GpuCoarsest, BUBBLES_GPU_COARSEST_BYTES)
 
+
+/// Two-phase (variable-coefficient) kernels, pressure_tp_*.comp: a fine/coarse level pair
+/// and the face axis a coarse coefficient kernel works on; the densities of the face
+/// coefficients w_f = rho_water / rho_f (eqs. P3, TP1).
+struct GpuTwoPhaseOp {
+  int fnx, fny, fnz;  ///< fine interior res (the fine grid itself for fine-level kernels)
+  int cnx, cny, cnz;  ///< coarse interior res (coarse kernels only)
+  int cx, cy, cz;     ///< axes coarsened from fine to coarse
+  int axis;           ///< face axis of the kernel
+  float rho_water;    ///< kg/m^3
+  float rho_air;      ///< kg/m^3
+  int colour;         ///< smoother: 0 red, 1 black, 2 first red pass from zero
+  int pad0, pad1, pad2;
+};
+#define BUBBLES_GPU_TWO_PHASE_OP_BYTES 64
+BUBBLES_GPU_ASSERT_SIZE(GpuTwoPhaseOp, BUBBLES_GPU_TWO_PHASE_OP_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuTwoPhaseOp, rho_water, 40)
+
 #ifdef __cplusplus
 }  // namespace bubbles::gpu
 #endif

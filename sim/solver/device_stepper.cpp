@@ -211,10 +211,24 @@ std::vector<std::string> DeviceStepper::take_device_phases() { return std::excha
 
 double DeviceStepper::take_transfer_bytes() { return std::exchange(impl_->bytes, 0.0); }
 
-void DeviceStepper::sync_to_host(Simulation& sim) {
+void DeviceStepper::sync_to_host(Simulation& sim, bool particles) {
   // The valid-face masks and the external forces (zeroed by every force phase) are
   // scratch of the step, not state anyone reads between steps.
-  impl_->need_host(sim, kAll & ~(kFaceValid | kExt));
+  unsigned groups = kAll & ~(kFaceValid | kExt);
+  if (!particles) groups &= ~kPls;
+  impl_->need_host(sim, groups);
+}
+
+int DeviceStepper::escaped_particles(Simulation& sim) {
+  Impl& m = *impl_;
+#ifdef BUBBLES_VK_LEVELSET
+  if (m.pls && (m.host_stale & (kPls | kPhi))) {
+    m.need_device(sim, kPls | kPhi);
+    return int(m.pls->count_escaped(*m.stream, m.phi));
+  }
+#endif
+  m.need_host(sim, kPls | kPhi);
+  return int(sim.pls_->escaped(sim.phi_).size());
 }
 
 double DeviceStepper::max_speed(Simulation& sim) {
@@ -326,7 +340,7 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
     ScopedPhase p(phases, "project");
     [[maybe_unused]] const ProjectionSettings ps = sim.projection_settings();
 #ifdef BUBBLES_VK_PRESSURE
-    if (!ps.two_phase && ps.surface_tension == 0.0f) {
+    if (ps.surface_tension == 0.0f) {
       ProjectionResult r;
       m.on_device(sim, "project", kVel | kPhi, kVel | kFaceValid, [&](gpu::Stream& s) {
         r = m.projection->project(s, m.solids, m.phi, dt, m.vel, ps);

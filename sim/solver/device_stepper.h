@@ -32,8 +32,12 @@ class DeviceStepper {
   void step(Simulation& sim, float dt, StepStats& st);
   /// Simulation::max_speed() of the current state (m/s).
   double max_speed(Simulation& sim);
-  /// Copies every group whose host copy is stale back to the host.
-  void sync_to_host(Simulation& sim);
+  /// Copies every group whose host copy is stale back to the host (the PLS particles only
+  /// when `particles`: output does not need them).
+  void sync_to_host(Simulation& sim, bool particles);
+  /// ParticleLevelSet::escaped(phi).size() of the current state, counted where the
+  /// particles live (on the device: one uint comes back).
+  int escaped_particles(Simulation& sim);
   /// Names of the phases that ran on the device since the last call (in step order).
   std::vector<std::string> take_device_phases();
   /// Bytes copied host <-> device since the last call.

@@ -148,7 +148,7 @@ Simulation::DeviceUsage Simulation::take_device_usage() {
 
 void Simulation::sync_to_host() {
 #ifdef BUBBLES_HAVE_VULKAN
-  if (device_) device_->sync_to_host(*this);
+  if (device_) device_->sync_to_host(*this, /*particles=*/true);
 #endif
 }
 
@@ -532,7 +532,11 @@ FrameStats Simulation::advance_frame() {
     }
   }
   ++frame_;
-  sync_to_host();  // output (and the frame's statistics below) read the host copies
+#ifdef BUBBLES_HAVE_VULKAN
+  // Output and the frame's statistics below read the host copies; the PLS particles stay
+  // on the device (their escaped count comes back as one number).
+  if (device_) device_->sync_to_host(*this, /*particles=*/false);
+#endif
   fs.backend = backend_name(backend_);
   if (backend_ != Backend::Cpu) {
     DeviceUsage u = take_device_usage();
@@ -543,7 +547,11 @@ FrameStats Simulation::advance_frame() {
   fs.time = time_;
   fs.water_volume = water_volume();
   fs.max_speed = speed;
-  if (pls_) fs.escaped_particles = int(pls_->escaped(phi_).size());
+#ifdef BUBBLES_HAVE_VULKAN
+  if (pls_ && device_) fs.escaped_particles = device_->escaped_particles(*this);
+  else
+#endif
+    if (pls_) fs.escaped_particles = int(pls_->escaped(phi_).size());
   if (bubbles_) fs.bubbles = int(bubbles_->particles().size());
   fs.seconds = phases_;
   fs.seconds["total"] = total.seconds();

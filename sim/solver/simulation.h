@@ -96,8 +96,9 @@ class Simulation {
   const GridDesc& grid() const { return grid_; }
   const SolidBoundary& solids() const { return solids_; }
   /// Water level set (m), cell-centred, negative inside water. On the Vulkan backend the
-  /// state accessors return the host copies of the last sync_to_host() (every frame's
-  /// end), and writes through them are not seen by the device.
+  /// state accessors return the host copies of the last read-back (every frame's end, for
+  /// u, phi and the bubbles; sync_to_host() for everything, the PLS particles included),
+  /// and writes through them are not seen by the device.
   const Array3f& phi() const { return phi_; }
   Array3f& phi() { return phi_; }
   /// Face velocities (m/s).

@@ -144,6 +144,17 @@ void DeviceParticleLevelSet::adjust_radii(Stream& s, const DeviceField& phi) {
   s.dispatch(adjust_radii_, {&a_.x, &a_.y, &a_.z, &a_.r, &a_.s, &phi.buf}, params(), groups());
 }
 
+uint32_t DeviceParticleLevelSet::count_escaped(Stream& s, const DeviceField& phi) {
+  BUBBLES_CHECK(phi.res == grid_.res);
+  if (n_ == 0) return 0;
+  GpuPlsParams p = params();
+  p.sign = 0;
+  s.dispatch(escape_flags_, {&a_.x, &a_.y, &a_.z, &a_.r, &a_.s, &phi.buf, &flags_}, p, groups());
+  prefix_.exclusive_with_total(s, flags_, scan_, n_);
+  s.submit();
+  return read_word(scan_, n_);
+}
+
 std::vector<EscapedParticle> DeviceParticleLevelSet::take_escaped(Stream& s, const DeviceField& phi, int sign) {
   BUBBLES_CHECK(phi.res == grid_.res);
   std::vector<EscapedParticle> out;

@@ -48,6 +48,11 @@ class DeviceParticleLevelSet {
   /// ParticleLevelSet::adjust_radii(phi): r_p = clamp(s*phi(x_p), r_min, r_max). Records.
   void adjust_radii(Stream& s, const DeviceField& phi);
 
+  /// ParticleLevelSet::escaped(phi).size(): the particles of either sign outside their
+  /// side by more than escape_factor r_p, counted (nothing removed). Submits `s` and
+  /// reads back one uint.
+  uint32_t count_escaped(Stream& s, const DeviceField& phi);
+
   /// ParticleLevelSet::take_escaped(phi, sign): the particles of sign `sign` (+1 air, -1
   /// water, 0 both) with s*phi(x_p) < -escape_factor r_p, in storage order, removed from the set
   /// (flag, prefix scan, scatter). Submits the stream; reads back the count and the list.

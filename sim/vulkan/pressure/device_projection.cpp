@@ -158,7 +158,10 @@ double DeviceProjection::dot_zr_now(Stream& s) {
 
 ProjectionResult DeviceProjection::project(Stream& s, const DeviceSolids& solids, const DeviceField& phi, float dt,
                                            DeviceMac& vel, const ProjectionSettings& ps) {
-  if (ps.two_phase) throw std::invalid_argument("DeviceProjection: ProjectionSettings::two_phase is not supported");
+  if (ps.two_phase) {
+    if (!two_phase_) two_phase_ = std::make_unique<DeviceTwoPhaseProjection>(ctx_, g_);
+    return two_phase_->project(s, solids, phi, dt, vel, ps, mg_settings_, x_, pressure_, face_valid_);
+  }
   if (ps.surface_tension != 0.0f)
     throw std::invalid_argument("DeviceProjection: ProjectionSettings::surface_tension must be 0");
   BUBBLES_CHECK_GT(dt, 0.0f);

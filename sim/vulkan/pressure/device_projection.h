@@ -1,7 +1,8 @@
 #pragma once
 /// The free-surface pressure projection on the device: a mirror of
 /// PressureProjection::project (sim/grid/pressure_projection.h) for ProjectionSettings
-/// with two_phase == false and surface_tension == 0: ghost-fluid Dirichlet p = 0 at the
+/// with surface_tension == 0; two_phase is handed to DeviceTwoPhaseProjection
+/// (device_two_phase.h). The free-surface path: ghost-fluid Dirichlet p = 0 at the
 /// level set (eq. P1, Gibou et al. 2002), Neumann at blocked faces, multigrid-
 /// preconditioned CG in double (DeviceMultigrid), the velocity update of eq. (P2),
 /// face_valid and the pressure in Pa. Same cell kinds, diagonal, right side, enclosed-
@@ -15,6 +16,7 @@
 #include "sim/grid/pressure_projection.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/pressure/device_multigrid.h"
+#include "sim/vulkan/pressure/device_two_phase.h"
 #include "sim/vulkan/vulkan_context.h"
 
 namespace bubbles::gpu {
@@ -28,8 +30,10 @@ class DeviceProjection {
   /// water cells (phi < 0, not solid), zeroes blocked faces, subtracts dt/rho grad p.
   ///  - solids: walls and obstacle mask; phi: level set (m, cell array); dt (s) > 0;
   ///    vel: face velocities (m/s), updated in place.
-  ///  - Throws std::invalid_argument when ps.two_phase or ps.surface_tension != 0
-  ///    (not on the device), NumericalError for a non-finite divergence or CG value,
+  ///  - ps.two_phase: delegates to DeviceTwoPhaseProjection (device_two_phase.h, its own
+  ///    hierarchy and read-backs; writes this object's pressure(), face_valid() and
+  ///    scaled_pressure(); multigrid() and apply_matrix() stay the free-surface ones).
+  ///  - Throws std::invalid_argument when ps.surface_tension != 0 (not on the device), NumericalError for a non-finite divergence or CG value,
   ///    InvariantError when the coarsest factor meets a non-positive pivot.
   /// Submits `s` (what was recorded before runs first). Read-backs of one call:
   ///  - setup: one uint32 pair {changed, unreached} per batch of three flood-fill line
@@ -81,6 +85,7 @@ class DeviceProjection {
   DeviceField pressure_;
   std::array<DeviceMask, 3> face_valid_;
   int regions_ = 0;  ///< enclosed (pinned) regions of the current projection
+  std::unique_ptr<DeviceTwoPhaseProjection> two_phase_;  ///< created on the first two-phase call
 };
 
 }  // namespace bubbles::gpu

@@ -135,7 +135,7 @@ TEST(DeviceProjection, RepeatedProjectionsOnChangingScenesEachMatchCpu) {
   for (const SloshTank* t : {&a, &b, &c}) expect_parity(run_both(*ctx, *t, 0.01f, dev));
 }
 
-TEST(DeviceProjection, RejectsTwoPhaseAndSurfaceTension) {
+TEST(DeviceProjection, RejectsSurfaceTensionWithAndWithoutTwoPhase) {
   BUBBLES_REQUIRE_VULKAN(ctx);
   const SloshTank t = make_slosh_tank({8, 8, 8}, false, false);
   testing::DeviceTank d(*ctx, t);
@@ -143,6 +143,7 @@ TEST(DeviceProjection, RejectsTwoPhaseAndSurfaceTension) {
   Stream s(*ctx);
   ProjectionSettings two;
   two.two_phase = true;
+  two.surface_tension = 0.07f;
   EXPECT_THROW(dev.project(s, d.solids, d.phi, 0.01f, d.u, two), std::invalid_argument);
   ProjectionSettings st;
   st.surface_tension = 0.07f;

@@ -1,5 +1,5 @@
 # Pressure family of the Vulkan backend (issue 6, helper PRESSURE): the free-surface
 # projection (device_projection), its multigrid preconditioner (device_multigrid) and the
 # kernel bench. Shaders live in shaders/pressure/.
-bubbles_library(bubbles_vulkan_pressure SOURCES device_multigrid.cpp device_projection.cpp device_two_phase.cpp pressure_bench.cpp
+bubbles_library(bubbles_vulkan_pressure SOURCES device_multigrid.cpp device_projection.cpp enclosed_regions.cpp device_two_phase.cpp pressure_bench.cpp
   DEPS bubbles_vulkan bubbles_pressure bubbles_grid bubbles_core)

@@ -1,4 +1,5 @@
 #include "sim/vulkan/pressure/device_projection.h"
+#include "sim/vulkan/pressure/enclosed_regions.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -54,75 +55,6 @@ std::array<uint32_t, 3> DeviceProjection::interior_groups() const {
 
 GpuCgOp DeviceProjection::cg_op(int mode) const {
   return GpuCgOp{layout_.res.x, layout_.res.y, layout_.res.z, mode, 0u, 0.0f, 0, 0};
-}
-
-void DeviceProjection::pin_enclosed_on_host(Stream& s) {
-  // PressureProjection::pin_enclosed_regions, on the host (rare: a water region without
-  // air). Same flood fill order, mean removal and seed gauge as the CPU.
-  s.submit();
-  const PaddedLayout& l = layout_;
-  std::vector<uint32_t> kind = kind_.read<uint32_t>();
-  std::vector<double> r = r_.read<double>();
-  const int64_t nbr[6] = {-1, 1, -l.sy, l.sy, -l.sz, l.sz};
-  std::vector<uint8_t> reached(size_t(l.count), 0);
-  std::vector<int64_t> queue;
-  std::vector<int32_t> label(size_t(l.count), -1);
-  for (int64_t row = 0; row < l.rows(); ++row) {
-    const int64_t base = l.row_start(row);
-    for (int i = 0; i < l.res.x; ++i) {
-      const int64_t c = base + i;
-      if (kind[size_t(c)] != BUBBLES_PRESSURE_WATER) continue;
-      for (int64_t o : nbr) {
-        const uint32_t kn = kind[size_t(c + o)];
-        if (kn == BUBBLES_PRESSURE_AIR || kn == BUBBLES_PRESSURE_OPEN) {
-          reached[size_t(c)] = 1;
-          queue.push_back(c);
-          break;
-        }
-      }
-    }
-  }
-  auto flood = [&](size_t head) {
-    for (; head < queue.size(); ++head) {
-      const int64_t c = queue[head];
-      for (int64_t o : nbr) {
-        const int64_t n = c + o;
-        if (kind[size_t(n)] == BUBBLES_PRESSURE_WATER && !reached[size_t(n)]) {
-          reached[size_t(n)] = 1;
-          queue.push_back(n);
-        }
-      }
-    }
-  };
-  flood(0);
-  regions_ = 0;
-  const float zero = 0.0f;
-  const uint32_t dirichlet = BUBBLES_POISSON_DIRICHLET, pinned = BUBBLES_PRESSURE_PINNED;
-  for (int64_t row = 0; row < l.rows(); ++row) {
-    const int64_t base = l.row_start(row);
-    for (int i = 0; i < l.res.x; ++i) {
-      const int64_t seed = base + i;
-      if (kind[size_t(seed)] != BUBBLES_PRESSURE_WATER || reached[size_t(seed)]) continue;
-      const size_t first = queue.size();
-      reached[size_t(seed)] = 1;
-      queue.push_back(seed);
-      flood(first);
-      double sum = 0;
-      for (size_t q = first; q < queue.size(); ++q) sum += r[size_t(queue[q])];
-      const double mean = sum / double(queue.size() - first);
-      for (size_t q = first; q < queue.size(); ++q) r[size_t(queue[q])] -= mean;
-      kind[size_t(seed)] = pinned;
-      r[size_t(seed)] = 0.0;
-      for (size_t q = first + 1; q < queue.size(); ++q) label[size_t(queue[q])] = regions_;
-      const size_t off = size_t(seed) * 4;
-      kind_.upload(&pinned, 4, off);
-      mg_.level(0).type.upload(&dirichlet, 4, off);
-      mg_.level(0).diag.upload(&zero, 4, off);
-      ++regions_;
-    }
-  }
-  r_.upload(r.data(), r.size() * sizeof(double));
-  label_.upload(label.data(), label.size() * sizeof(int32_t));
 }
 
 void DeviceProjection::record_pinned_residual(Stream& s) {
@@ -221,7 +153,7 @@ ProjectionResult DeviceProjection::project(Stream& s, const DeviceSolids& solids
       flags_.download(f, sizeof f);
       if (f[1] == 0) break;          // every water cell touches air through water
       if (f[0] == 0) {               // fixpoint with unreached water: pin on the host
-        pin_enclosed_on_host(s);
+        regions_ = pin_enclosed_regions_on_host(s, layout_, kind_, r_, mg_.level(0), label_);
         break;
       }
     }

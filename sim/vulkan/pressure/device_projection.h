@@ -69,7 +69,6 @@ class DeviceProjection {
   int multigrid_levels() const { return mg_.level_count(); }
 
  private:
-  void pin_enclosed_on_host(Stream& s);
   void record_pinned_residual(Stream& s);
   GpuCgOp cg_op(int mode) const;
   std::array<uint32_t, 3> interior_groups() const;

@@ -1,4 +1,5 @@
 #include "sim/vulkan/pressure/device_two_phase.h"
+#include "sim/vulkan/pressure/enclosed_regions.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -144,79 +145,6 @@ void DeviceTwoPhaseProjection::build(Stream& s) {
   s.dispatch(factor_, {&C.diag, &cells_, &chol_, &inv_, &status_, &count_, &c[0], &c[1], &c[2]}, p, 1);
 }
 
-void DeviceTwoPhaseProjection::pin_on_host(Stream& s) {
-  // PressureProjection::pin_enclosed_regions on the host: in two-phase only open ghosts
-  // count as air, so a closed tank is one region pinned at its first unknown cell.
-  s.submit();
-  const PaddedLayout& l = layout_;
-  std::vector<uint32_t> kind = kind_.read<uint32_t>();
-  std::vector<double> r = r_.read<double>();
-  const int64_t nbr[6] = {-1, 1, -l.sy, l.sy, -l.sz, l.sz};
-  std::vector<uint8_t> reached(size_t(l.count), 0);
-  std::vector<int64_t> queue;
-  std::vector<int32_t> label(size_t(l.count), -1);
-  for (int64_t row = 0; row < l.rows(); ++row) {
-    const int64_t base = l.row_start(row);
-    for (int i = 0; i < l.res.x; ++i) {
-      const int64_t c = base + i;
-      if (kind[size_t(c)] != BUBBLES_PRESSURE_WATER) continue;
-      for (int64_t o : nbr) {
-        const uint32_t kn = kind[size_t(c + o)];
-        if (kn == BUBBLES_PRESSURE_AIR || kn == BUBBLES_PRESSURE_OPEN) {
-          reached[size_t(c)] = 1;
-          queue.push_back(c);
-          break;
-        }
-      }
-    }
-  }
-  auto flood = [&](size_t head) {
-    for (; head < queue.size(); ++head) {
-      const int64_t c = queue[head];
-      for (int64_t o : nbr) {
-        const int64_t n = c + o;
-        if (kind[size_t(n)] == BUBBLES_PRESSURE_WATER && !reached[size_t(n)]) {
-          reached[size_t(n)] = 1;
-          queue.push_back(n);
-        }
-      }
-    }
-  };
-  flood(0);
-  regions_ = 0;
-  const float zero = 0.0f;
-  const uint32_t dirichlet = BUBBLES_POISSON_DIRICHLET, pinned = BUBBLES_PRESSURE_PINNED;
-  bool changed = false;
-  for (int64_t row = 0; row < l.rows(); ++row) {
-    const int64_t base = l.row_start(row);
-    for (int i = 0; i < l.res.x; ++i) {
-      const int64_t seed = base + i;
-      if (kind[size_t(seed)] != BUBBLES_PRESSURE_WATER || reached[size_t(seed)]) continue;
-      const size_t first = queue.size();
-      reached[size_t(seed)] = 1;
-      queue.push_back(seed);
-      flood(first);
-      double sum = 0;
-      for (size_t q = first; q < queue.size(); ++q) sum += r[size_t(queue[q])];
-      const double mean = sum / double(queue.size() - first);
-      for (size_t q = first; q < queue.size(); ++q) r[size_t(queue[q])] -= mean;
-      kind[size_t(seed)] = pinned;
-      r[size_t(seed)] = 0.0;
-      for (size_t q = first + 1; q < queue.size(); ++q) label[size_t(queue[q])] = regions_;
-      const size_t off = size_t(seed) * 4;
-      kind_.upload(&pinned, 4, off);
-      mg_.level(0).type.upload(&dirichlet, 4, off);
-      mg_.level(0).diag.upload(&zero, 4, off);
-      ++regions_;
-      changed = true;
-    }
-  }
-  if (changed) {
-    r_.upload(r.data(), r.size() * sizeof(double));
-    label_.upload(label.data(), label.size() * sizeof(int32_t));
-  }
-}
-
 ProjectionResult DeviceTwoPhaseProjection::project(Stream& s, const DeviceSolids& solids, const DeviceField& phi,
                                                    float dt, DeviceMac& vel, const ProjectionSettings& ps,
                                                    const MultigridSettings& mgs, Buffer& x, DeviceField& pressure,
@@ -281,7 +209,9 @@ ProjectionResult DeviceTwoPhaseProjection::project(Stream& s, const DeviceSolids
   s.dispatch(assemble_,
              {&kind_, &c0[0], &c0[1], &c0[2], &vel[0].buf, &vel[1].buf, &vel[2].buf, &mg_.level(0).diag, &excess_, &r_},
              setup, gi[0], gi[1], gi[2]);
-  pin_on_host(s);
+  // PressureProjection::pin_enclosed_regions: in two-phase only open ghosts count as air,
+  // so a closed tank is one region pinned at its first unknown cell.
+  regions_ = pin_enclosed_regions_on_host(s, layout_, kind_, r_, mg_.level(0), label_);
   build(s);
   s.dispatch(bmax_, {&r_, &partial_}, base, gi[0], gi[1], gi[2]);
   {

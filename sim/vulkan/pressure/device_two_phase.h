@@ -50,7 +50,6 @@ class DeviceTwoPhaseProjection {
  private:
   GpuTwoPhaseOp level_op(int l) const;
   void build(Stream& s);
-  void pin_on_host(Stream& s);
   void solve_coarsest(Stream& s);
 
   Context& ctx_;

@@ -1,5 +1,6 @@
 // `bubbles bench sph`: SPH bubble substeps timed phase by phase (see sph_bench.h).
 #include "sim/bench/sph_bench.h"
+#include "sim/sph/sph_forces.h"
 
 #include <tbb/info.h>
 
@@ -89,6 +90,7 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
   parallel_for_3d(g.res, [&](int i, int j, int k) { phi(i, j, k) = g.cell_center(i, j, k).y - surface; });
 
   BubbleSystemSettings s;
+  s.self_induced_correction = o.self_induced;
   s.sph.pressure_on = true;
   s.sph.pressure_k = 1.0f;
   s.sph.cohesion_on = true;
@@ -103,6 +105,7 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
 
   nlohmann::json out;
   out["cpu_model"] = cpu_model_name();
+  out["sph_simd"] = sph_simd_in_use() == SphSimd::kAvx2 ? "avx2" : "baseline";
   out["threads"] = tbb::info::default_concurrency();
   out["settings"] = {{"grid", {res, res, res}},
                      {"dx_m", dx},
@@ -111,6 +114,7 @@ nlohmann::json run_sph_bench(const SphBenchOptions& o) {
                      {"velocity", "ABC flow, amplitude 0.1 m/s, wavelength = domain"},
                      {"terms", "pressure k=1, cohesion k=1e-10, vorticity eps=1e-6, drag Tomiyama, lift, buoyancy, "
                                "disturbance"},
+                     {"self_induced_correction", o.self_induced},
                      {"substeps_per_grid_step", s.min_substeps},
                      {"dt_grid_s", o.dt_grid},
                      {"timed_grid_steps", o.repeats}};

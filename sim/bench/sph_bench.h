@@ -32,6 +32,7 @@ struct SphBenchOptions {
   int grid = 128;           ///< cells per axis of the cubic grid
   float per_cell = 1.5f;    ///< bubbles per cell in the occupied box
   float dt_grid = 1.0f / 60.0f;  ///< grid step (s)
+  bool self_induced = true;      ///< BubbleSystemSettings::self_induced_correction
 };
 
 /// Runs the benchmark. Returns {cpu_model, threads, settings{...}, counts: [{bubbles,

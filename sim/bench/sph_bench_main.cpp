@@ -1,4 +1,4 @@
-// bubbles_bench_sph [--repeats N] [--substeps S] [--grid N] [--per-cell D] [--threads T] [--count N ...]:
+// bubbles_bench_sph [--repeats N] [--substeps S] [--grid N] [--per-cell D] [--threads T] [--simd baseline|avx2] [--no-self-induced] [--count N ...]:
 // prints the SPH substep benchmark as one JSON object (the app exposes the same as
 // `bubbles bench sph`).
 #include <tbb/global_control.h>
@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 #include "sim/bench/sph_bench.h"
+#include "sim/sph/sph_forces.h"
 
 int main(int argc, char** argv) {
   bubbles::SphBenchOptions o;
@@ -21,12 +22,21 @@ int main(int argc, char** argv) {
     else if (arg == "--grid" && has_value) o.grid = std::atoi(argv[++a]);
     else if (arg == "--per-cell" && has_value) o.per_cell = float(std::atof(argv[++a]));
     else if (arg == "--threads" && has_value) threads = std::atoi(argv[++a]);
+    else if (arg == "--no-self-induced") o.self_induced = false;
+    else if (arg == "--simd" && has_value) {
+      const std::string v = argv[++a];
+      if (v != "baseline" && v != "avx2") {
+        std::cerr << "--simd: baseline or avx2, got " << v << "\n";
+        return 2;
+      }
+      bubbles::set_sph_simd(v == "avx2" ? bubbles::SphSimd::kAvx2 : bubbles::SphSimd::kBaseline);
+    }
     else if (arg == "--count" && has_value) {
       if (!counts_given) o.counts.clear();
       counts_given = true;
       o.counts.push_back(size_t(std::atoll(argv[++a])));
     } else {
-      std::cerr << "usage: bubbles_bench_sph [--repeats N] [--substeps S] [--grid N] [--per-cell D] [--threads T] [--count N]...\n";
+      std::cerr << "usage: bubbles_bench_sph [--repeats N] [--substeps S] [--grid N] [--per-cell D] [--threads T] [--simd baseline|avx2] [--no-self-induced] [--count N]...\n";
       return 2;
     }
   }

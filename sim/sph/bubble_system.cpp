@@ -553,8 +553,7 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
       if (self_correct) {
         const OwnTrail& tr = trail_[k];
         const Vec3f c = g.to_cell_space(p_.position(k));
-        u_self = self_induced_velocity(tr, c, g.dx, inv_cell_mass, 0, tr.current_from);  // earlier grid steps
-        u_self_now = self_induced_velocity(tr, c, g.dx, inv_cell_mass, tr.current_from, tr.count);  // this one
+        self_induced_velocity_split(tr, c, g.dx, inv_cell_mass, u_self, u_self_now);  // earlier steps, this one
       }
       for (int a = 0; a < 3; ++a) {
         const float lambda = std::min(1.0f, m * inv_M[a]);

@@ -43,12 +43,20 @@ inline constexpr int kTrailCap = 8;
 inline constexpr float kTrailMergeCells = 0.25f;
 
 /// One bubble's own recent reactions (see the file comment).
+/// Deposits are stored by component (tag_[d][h]), so the velocity sums below run over all
+/// kTrailCap entries in vector registers.
 struct OwnTrail {
   Vec3f drift{};              ///< displacement relative to the water since birth (m)
   uint32_t count = 0;         ///< deposits held, oldest first
   uint32_t current_from = 0;  ///< deposits [current_from, count) were given in the current grid step
-  Vec3f tag[kTrailCap]{};     ///< drift at deposition (m)
-  Vec3f impulse[kTrailCap]{}; ///< reaction impulse on the water (N s)
+  float tag_[3][kTrailCap]{}; ///< drift at deposition (m), component d of deposit h
+  float imp_[3][kTrailCap]{}; ///< reaction impulse on the water (N s)
+
+  Vec3f tag(uint32_t h) const { return {tag_[0][h], tag_[1][h], tag_[2][h]}; }
+  Vec3f impulse(uint32_t h) const { return {imp_[0][h], imp_[1][h], imp_[2][h]}; }
+  void set(uint32_t h, Vec3f tag, Vec3f impulse) {
+    for (int d = 0; d < 3; ++d) tag_[d][h] = tag[d], imp_[d][h] = impulse[d];
+  }
 };
 
 /// 1-D overlap of unit hat functions centred on the integers: sum_i hat(s - i) hat(t - i),
@@ -71,29 +79,56 @@ struct HatOverlapAt {
   }
 };
 
+/// The terms J_h,a K_a(x, y_h) (N s, without the 1/(rho dx^3)) of every deposit slot h of
+/// tr (slots past count hold finite stale values; callers sum only [from, to)), for the
+/// bubble at cell-space point c: one branch-free loop over the kTrailCap slots, which the
+/// compiler vectorises. Per axis d the overlap at the cell centres (components a != d) and
+/// half a cell lower (a == d).
+inline void self_induced_terms(const OwnTrail& tr, Vec3f c, float inv_dx, float out[3][kTrailCap]) {
+  const HatOverlapAt centre[3] = {HatOverlapAt(c.x), HatOverlapAt(c.y), HatOverlapAt(c.z)};
+  const HatOverlapAt face[3] = {HatOverlapAt(c.x + 0.5f), HatOverlapAt(c.y + 0.5f), HatOverlapAt(c.z + 0.5f)};
+  for (int h = 0; h < kTrailCap; ++h) {
+    float k_centre[3], k_face[3];
+    for (int d = 0; d < 3; ++d) {
+      const float y = c[d] - (tr.drift[d] - tr.tag_[d][h]) * inv_dx;  // deposit point now, cell space
+      k_centre[d] = centre[d].value(y);
+      k_face[d] = face[d].value(y + 0.5f);
+    }
+    out[0][h] = tr.imp_[0][h] * k_face[0] * k_centre[1] * k_centre[2];
+    out[1][h] = tr.imp_[1][h] * k_centre[0] * k_face[1] * k_centre[2];
+    out[2][h] = tr.imp_[2][h] * k_centre[0] * k_centre[1] * k_face[2];
+  }
+}
+
+/// Sum of the terms [from, to) in deposit order.
+inline Vec3f sum_terms(const float t[3][kTrailCap], uint32_t from, uint32_t to) {
+  Vec3f u{};
+  for (uint32_t h = from; h < to; ++h) u.x += t[0][h], u.y += t[1][h], u.z += t[2][h];
+  return u;
+}
+
 /// u_self (m/s) at the bubble whose centre is at cell-space point c, from the deposits
 /// [from, to) of its trail; dx the cell size (m), inv_mass = 1 / (rho dx^3) (1/kg).
 inline Vec3f self_induced_velocity(const OwnTrail& tr, Vec3f c, float dx, float inv_mass, uint32_t from,
                                    uint32_t to) {
-  Vec3f u{};
-  if (from >= to) return u;
-  const float inv_dx = 1.0f / dx;
-  // Per axis d: overlap for the components a != d (faces at cell centres along d) and for
-  // a == d (faces half a cell lower along d: both points shifted by 1/2).
-  const HatOverlapAt centre[3] = {HatOverlapAt(c.x), HatOverlapAt(c.y), HatOverlapAt(c.z)};
-  const HatOverlapAt face[3] = {HatOverlapAt(c.x + 0.5f), HatOverlapAt(c.y + 0.5f), HatOverlapAt(c.z + 0.5f)};
-  for (uint32_t h = from; h < to; ++h) {
-    const Vec3f y = c - (tr.drift - tr.tag[h]) * inv_dx;  // deposit point now, cell space
-    float k_centre[3], k_face[3];
-    for (int d = 0; d < 3; ++d) {
-      k_centre[d] = centre[d].value(y[d]);
-      k_face[d] = face[d].value(y[d] + 0.5f);
-    }
-    u.x += tr.impulse[h].x * k_face[0] * k_centre[1] * k_centre[2];
-    u.y += tr.impulse[h].y * k_centre[0] * k_face[1] * k_centre[2];
-    u.z += tr.impulse[h].z * k_centre[0] * k_centre[1] * k_face[2];
-  }
-  return u * inv_mass;
+  if (from >= to) return Vec3f{};
+  float t[3][kTrailCap];
+  self_induced_terms(tr, c, 1.0f / dx, t);
+  return sum_terms(t, from, to) * inv_mass;
+}
+
+/// Both parts of the trail's u_self from one evaluation of the terms: the deposits of
+/// earlier grid steps [0, current_from) into `earlier`, the current step's
+/// [current_from, count) into `now`; each bitwise equal to self_induced_velocity over its range.
+inline void self_induced_velocity_split(const OwnTrail& tr, Vec3f c, float dx, float inv_mass, Vec3f& earlier,
+                                        Vec3f& now) {
+  earlier = Vec3f{};
+  now = Vec3f{};
+  if (tr.count == 0) return;
+  float t[3][kTrailCap];
+  self_induced_terms(tr, c, 1.0f / dx, t);
+  if (tr.current_from > 0) earlier = sum_terms(t, 0, tr.current_from) * inv_mass;
+  if (tr.count > tr.current_from) now = sum_terms(t, tr.current_from, tr.count) * inv_mass;
 }
 
 inline float hat_overlap_1d(float s, float t) { return HatOverlapAt(s).value(t); }
@@ -115,38 +150,39 @@ inline void record_own_impulse(OwnTrail& tr, Vec3f J, float dx) {
   // only grow for a bubble that keeps moving; a stalled one keeps its deposits.
   uint32_t w = 0, current_from = 0;
   for (uint32_t h = 0; h < tr.count; ++h) {
-    const Vec3f off = tr.drift - tr.tag[h];
+    const Vec3f off = tr.drift - tr.tag(h);
     if (std::fabs(off.x) < 2.0f * dx && std::fabs(off.y) < 2.0f * dx && std::fabs(off.z) < 2.0f * dx) {
-      tr.tag[w] = tr.tag[h];
-      tr.impulse[w] = tr.impulse[h];
+      if (w != h) tr.set(w, tr.tag(h), tr.impulse(h));
       ++w;
     }
     if (h + 1 == tr.current_from) current_from = w;
   }
   tr.count = w;
   tr.current_from = current_from;
-  auto merge = [](Vec3f& tag, Vec3f& imp, Vec3f tag2, Vec3f imp2) {
+  // Merges deposit (tag2, imp2) into slot h: impulse summed, tag |J|-weighted.
+  auto merge = [&tr](uint32_t h, Vec3f tag2, Vec3f imp2) {
+    Vec3f tag = tr.tag(h), imp = tr.impulse(h);
     const float a = length(imp), b = length(imp2);
     if (a + b > 0.0f) tag = (tag * a + tag2 * b) * (1.0f / (a + b));
     imp += imp2;
+    tr.set(h, tag, imp);
   };
   if (tr.count > tr.current_from) {  // merge only into a deposit of the current grid step
-    const Vec3f off = tr.drift - tr.tag[tr.count - 1];
+    const Vec3f off = tr.drift - tr.tag(tr.count - 1);
     const float m = kTrailMergeCells * dx;
     if (std::fabs(off.x) < m && std::fabs(off.y) < m && std::fabs(off.z) < m) {
-      merge(tr.tag[tr.count - 1], tr.impulse[tr.count - 1], tr.drift, J);
+      merge(tr.count - 1, tr.drift, J);
       return;
     }
   }
   if (tr.count == uint32_t(kTrailCap)) {
-    merge(tr.tag[0], tr.impulse[0], tr.tag[1], tr.impulse[1]);
-    for (uint32_t h = 1; h + 1 < tr.count; ++h) tr.tag[h] = tr.tag[h + 1], tr.impulse[h] = tr.impulse[h + 1];
+    merge(0, tr.tag(1), tr.impulse(1));
+    for (uint32_t h = 1; h + 1 < tr.count; ++h) tr.set(h, tr.tag(h + 1), tr.impulse(h + 1));
     --tr.count;
     // A merged past + current pair counts as current (the smaller, lambda-weighted correction).
     tr.current_from = tr.current_from >= 2 ? tr.current_from - 1 : 0;
   }
-  tr.tag[tr.count] = tr.drift;
-  tr.impulse[tr.count] = J;
+  tr.set(tr.count, tr.drift, J);
   ++tr.count;
 }
 

@@ -18,6 +18,7 @@
 /// deterministic visit order, and writes only its own outputs. No atomics; results are
 /// bitwise identical for any thread count.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 #include "sim/core/vec.h"
@@ -187,6 +188,18 @@ void compute_sph_pair_forces(BubbleParticles& p, const NeighborGrid& grid, std::
 /// ignores max_neighbors (the reference for compute_sph_forces_sorted).
 void compute_sph_forces(BubbleParticles& p, const NeighborGrid& grid, std::span<const Vec3f> omega,
                         const SphForceParams& prm, ForceWrite mode = ForceWrite::kOverwrite);
+
+/// SIMD paths of compute_sph_forces_sorted's sweeps: the baseline (SSE2 on x86-64, else
+/// scalar) and AVX2 (eight neighbours at a time, GCC builds on x86-64), which equals the
+/// baseline bitwise (same float operations in the same order, no FMA).
+enum class SphSimd { kBaseline = 0, kAvx2 = 1 };
+/// The widest path this build and CPU run.
+SphSimd sph_simd_available();
+/// The path in use: the available one, or a narrower one forced by set_sph_simd.
+SphSimd sph_simd_in_use();
+/// Forces a path (clamped to the available one); nullopt restores the default. For tests
+/// and benchmarks; process-wide.
+void set_sph_simd(std::optional<SphSimd> s);
 
 /// Scratch of compute_sph_forces_sorted, reused between calls (per sorted slot s).
 struct SphSortedWork {

@@ -62,10 +62,11 @@ TEST(SelfInduced, EqualsTheFeedbackSampleOfTheBubblesOwnDeposits) {
     tr.count = uint32_t(1 + trial % kTrailCap);
     for (uint32_t h = 0; h < tr.count; ++h) {
       const Vec3f y = x + Vec3f(rng.uniform(-0.02f, 0.02f), rng.uniform(-0.02f, 0.02f), rng.uniform(-0.02f, 0.02f));
-      tr.tag[h] = tr.drift - (x - y);  // the deposit sits at x - (drift - tag) = y
-      tr.impulse[h] = Vec3f(rng.uniform(-1e-5f, 1e-5f), rng.uniform(-1e-5f, 1e-5f), rng.uniform(-1e-5f, 1e-5f));
+      // the deposit sits at x - (drift - tag) = y
+      tr.set(h, tr.drift - (x - y),
+             Vec3f(rng.uniform(-1e-5f, 1e-5f), rng.uniform(-1e-5f, 1e-5f), rng.uniform(-1e-5f, 1e-5f)));
       px.push_back(y.x), py.push_back(y.y), pz.push_back(y.z);
-      J.push_back(tr.impulse[h]);
+      J.push_back(tr.impulse(h));
     }
     acc.add_impulses(px, py, pz, J, 1.0f);
     const Vec3f ref = sample_reaction_feedback(acc, x, rho).du;
@@ -106,7 +107,7 @@ TEST(SelfInduced, TrailDropsDepositsTwoCellsBehindAndKeepsItsCap) {
     record_own_impulse(tr, Vec3f(0.0f, 1.0f, 0.0f), dx);
     tr.drift.y += 0.3f * dx;
     EXPECT_LE(tr.count, uint32_t(kTrailCap));
-    for (uint32_t h = 0; h < tr.count; ++h) EXPECT_LT(std::fabs(tr.drift.y - tr.tag[h].y), 2.0f * dx + 0.3f * dx);
+    for (uint32_t h = 0; h < tr.count; ++h) EXPECT_LT(std::fabs(tr.drift.y - tr.tag(h).y), 2.0f * dx + 0.3f * dx);
   }
   EXPECT_EQ(tr.count, 7u);
   // A slow bubble (0.3 cells per deposit means nothing is merged; 0.01 cells per deposit
@@ -119,9 +120,35 @@ TEST(SelfInduced, TrailDropsDepositsTwoCellsBehindAndKeepsItsCap) {
     slow.drift.y += (s % 2 ? 0.01f : 0.26f) * dx * 0.05f;  // 100 deposits within ~0.7 cells
   }
   float held = 0;
-  for (uint32_t h = 0; h < slow.count; ++h) held += slow.impulse[h].y;
+  for (uint32_t h = 0; h < slow.count; ++h) held += slow.impulse(h).y;
   EXPECT_FLOAT_EQ(held, total);
   EXPECT_LE(slow.count, uint32_t(kTrailCap));
+}
+
+// The one-pass split (the driver's) equals the two range sums bitwise, for trails with
+// and without earlier-step and current-step deposits.
+TEST(SelfInduced, SplitEqualsTheTwoRangeSumsBitwise) {
+  Pcg32 rng(17, 3);
+  const float dx = 0.01f, inv_mass = 1.0f / (1000.0f * dx * dx * dx);
+  for (int trial = 0; trial < 200; ++trial) {
+    OwnTrail tr;
+    const int earlier = trial % 5, now = (trial / 5) % 5;
+    for (int s = 0; s < earlier + now; ++s) {
+      if (s == earlier) begin_trail_step(tr);
+      record_own_impulse(tr, Vec3f(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * 1e-6f, dx);
+      tr.drift += Vec3f(rng.uniform(-0.4f, 0.4f), rng.uniform(0.1f, 0.5f), rng.uniform(-0.4f, 0.4f)) * dx;
+    }
+    if (earlier + now == 0 || now == 0) begin_trail_step(tr);
+    const Vec3f c(rng.uniform(2, 9), rng.uniform(2, 9), rng.uniform(2, 9));
+    Vec3f a, b;
+    self_induced_velocity_split(tr, c, dx, inv_mass, a, b);
+    const Vec3f ra = self_induced_velocity(tr, c, dx, inv_mass, 0, tr.current_from);
+    const Vec3f rb = self_induced_velocity(tr, c, dx, inv_mass, tr.current_from, tr.count);
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a[d], ra[d]) << trial;
+      ASSERT_EQ(b[d], rb[d]) << trial;
+    }
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 #include "sim/core/rng.h"
@@ -562,6 +563,53 @@ TEST(SphForcesSorted, ResultsAreIdenticalForOneAndDefaultThreads) {
   EXPECT_EQ(one.fx, many.fx);
   EXPECT_EQ(one.fy, many.fy);
   EXPECT_EQ(one.fz, many.fz);
+}
+
+// The AVX2 sweeps (eight neighbours at a time) equal the baseline SSE2 ones bitwise:
+// same float operations per lane, lane sums added in the same order. Every switch
+// combination, lists of every length mod 8 (a sparse and a dense cloud, coincident
+// duplicates), the neighbour cap, both write modes.
+TEST(SphForcesSorted, Avx2PathEqualsTheBaselineBitwise) {
+  if (sph_simd_available() != SphSimd::kAvx2) GTEST_SKIP() << "no AVX2 path on this build or CPU";
+  struct Restore {
+    ~Restore() { set_sph_simd(std::nullopt); }
+  } restore;
+  std::vector<int> len_mod8(8, 0);  // list lengths seen, over all runs
+  for (const float box : {0.12f, 0.05f}) {
+    BubbleParticles p = random_cloud(1500, box, 101);
+    for (size_t i = 0; i < 60; i += 6) p.add(p.position(i), Vec3f{}, p.radius[i], p.mass[i]);
+    const std::vector<Vec3f> omega = random_omega(p.size(), 102);
+    for (int mask = 0; mask < 16; ++mask) {
+      SphForceParams prm = all_on();
+      prm.pressure_on = mask & 1;
+      prm.cohesion_on = mask & 2;
+      prm.vorticity_on = mask & 4;
+      if (mask & 8) prm.max_neighbors = 13;
+      NeighborGrid g;
+      build_grid(g, p, sph_interaction_radius(p, prm), box);
+      BubbleParticles a = p, b = p;
+      for (size_t i = 0; i < p.size(); ++i) a.set_force(i, {1e-3f, -2e-3f, 3e-3f}), b.set_force(i, {1e-3f, -2e-3f, 3e-3f});
+      SphSortedWork wa, wb;
+      std::vector<uint32_t> oa(p.size()), ob(p.size());
+      const ForceWrite mode = (mask & 1) ? ForceWrite::kAdd : ForceWrite::kOverwrite;
+      set_sph_simd(SphSimd::kBaseline);
+      ASSERT_EQ(sph_simd_in_use(), SphSimd::kBaseline);
+      const size_t ca = compute_sph_forces_sorted(a, g, omega, prm, mode, wa, 0.0f, oa);
+      set_sph_simd(SphSimd::kAvx2);
+      ASSERT_EQ(sph_simd_in_use(), SphSimd::kAvx2);
+      const size_t cb = compute_sph_forces_sorted(b, g, omega, prm, mode, wb, 0.0f, ob);
+      const std::string what = "box " + std::to_string(box) + " mask " + std::to_string(mask);
+      EXPECT_EQ(ca, cb) << what;
+      EXPECT_EQ(oa, ob) << what;
+      for (uint32_t o : oa) len_mod8[o % 8] += 1;
+      EXPECT_EQ(0, std::memcmp(a.density.data(), b.density.data(), 4 * p.size())) << what;
+      EXPECT_EQ(0, std::memcmp(a.pressure.data(), b.pressure.data(), 4 * p.size())) << what;
+      EXPECT_EQ(0, std::memcmp(a.fx.data(), b.fx.data(), 4 * p.size())) << what;
+      EXPECT_EQ(0, std::memcmp(a.fy.data(), b.fy.data(), 4 * p.size())) << what;
+      EXPECT_EQ(0, std::memcmp(a.fz.data(), b.fz.data(), 4 * p.size())) << what;
+    }
+  }
+  for (int m = 0; m < 8; ++m) EXPECT_GT(len_mod8[size_t(m)], 0) << "lists of length " << m << " mod 8";
 }
 
 // The neighbour cap: 600 particles in a 2 mm cube (each sees all 599 others) with

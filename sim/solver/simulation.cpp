@@ -19,6 +19,10 @@
 #include "sim/sph/bubble_system.h"
 #ifdef BUBBLES_HAVE_VULKAN
 #include "sim/solver/device_stepper.h"
+#else
+namespace bubbles {
+class DeviceStepper {};  // never created without the Vulkan backend; complete for unique_ptr
+}  // namespace bubbles
 #endif
 
 namespace bubbles {

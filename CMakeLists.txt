@@ -16,10 +16,11 @@ option(BUBBLES_ENABLE_EMBREE "Embree renderer (render/)" ON)
 set(BUBBLES_VULKAN_FAMILIES "grid;pressure;levelset;sph" CACHE STRING
     "Vulkan kernel families built (sim/vulkan/<family>); the step runs the others on the host")
 option(BUBBLES_ENABLE_OPENVDB "OpenVDB caches" ON)
-option(BUBBLES_ENABLE_OSMESA "OSMesa headless preview" OFF)
+option(BUBBLES_ENABLE_OSMESA "OSMesa headless preview (`bubbles preview`); OFF: built only if OSMesa is found" ON)
 option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BUBBLES_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(BUBBLES_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(BUBBLES_FUZZ "libFuzzer targets for the scene parser and the cache reader (clang; tests/fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BubblesWarnings)

@@ -25,6 +25,7 @@ PACKAGES=(
   libgtest-dev googletest libbenchmark-dev
   gnuplot-nox
   libembree-dev libopenexr-dev libstb-dev
+  libosmesa6-dev libopenvdb-tools
   libvulkan-dev glslc mesa-vulkan-drivers
 )
 

@@ -8,11 +8,16 @@ if(NOT BUBBLES_ENABLE_EMBREE)
   message(FATAL_ERROR "BUBBLES_ENABLE_EMBREE=OFF is not supported yet: `bubbles render`, `run` and `lookdev` need "
                       "the Embree renderer (Debian: libembree-dev libopenexr-dev libstb-dev)")
 endif()
-add_library(bubbles_cli STATIC run_command.cpp render_command.cpp validate_command.cpp bench_command.cpp)
+add_library(bubbles_cli STATIC run_command.cpp render_command.cpp validate_command.cpp bench_command.cpp
+            info_command.cpp preview_command.cpp)
 target_link_libraries(bubbles_cli PUBLIC bubbles_cli_args bubbles_sim nlohmann_json::nlohmann_json
                       bubbles_render_scene bubbles_render_geometry bubbles_render_integrator bubbles_render_image
                       bubbles_render_lookdev bubbles_render_validation bubbles_render_bench
                       PRIVATE bubbles_warnings)
+
+if(TARGET bubbles_render_preview)
+  target_link_libraries(bubbles_cli PRIVATE bubbles_render_preview)
+endif()
 
 if(BUBBLES_ENABLE_VULKAN)
   # `bench kernels` times every kernel family that is built.

@@ -11,6 +11,8 @@
 #include "sim/vulkan/vulkan_check.h"
 #endif
 #include "app/cli_args.h"
+#include "app/info_command.h"
+#include "app/preview_command.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
 #include "app/validate_command.h"
@@ -41,6 +43,8 @@ void add_run_flags(CLI::App* cmd, RunFlags& f) {
   cmd->add_option("--device", f.options.device, "compute backend: auto (the best available), cpu, vulkan")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", f.options.quiet, "no progress output");
+  cmd->add_flag("--resume", f.options.resume,
+                "continue the run in DIR from its latest checkpoint (same scene; CPU backend)");
 }
 
 int cli_main(int argc, char** argv) {
@@ -52,7 +56,7 @@ int cli_main(int argc, char** argv) {
 
   // run / simulate
   RunFlags run_flags, sim_flags;
-  CLI::App* run = app.add_subcommand("run", "simulate a scene (default: the built-in dam break) into DIR");
+  CLI::App* run = app.add_subcommand("run", "simulate and render a scene (default: the built-in rising bubbles) into DIR");
   run->add_option("SCENE", run_flags.options.scene_path, "scene file (TOML); none: the built-in default scene");
   add_run_flags(run, run_flags);
   CLI::App* simulate = app.add_subcommand("simulate", "simulate a scene file into DIR (cache, stats)");
@@ -91,6 +95,26 @@ int cli_main(int argc, char** argv) {
   lookdev->add_option("--spp", look_spp, "samples per pixel (default: the scene's)");
   lookdev->add_option("--width", look_width, "image width in pixels (default: the scene's)");
   lookdev->add_option("--height", look_height, "image height in pixels (default: the scene's)");
+
+  // preview / info
+  PreviewCommandOptions preview_opts;
+  std::string preview_frames;
+  int preview_width = 0, preview_height = 0;
+  bool preview_no_mp4 = false;
+  CLI::App* preview = app.add_subcommand("preview", "rasterise a scene's still frame, or the frames of a run folder, "
+                                                    "headless (OSMesa) to DIR/NNNN.png and DIR/preview.mp4");
+  preview->add_option("INPUT", preview_opts.input, "scene file (TOML) or a run folder written by `bubbles run`")
+      ->required();
+  preview->add_option("-o,--output", preview_opts.out_dir, "output folder")->capture_default_str();
+  preview->add_option("--frames", preview_frames, "run folder: frames A-B or N to draw (default: all cached)");
+  preview->add_option("--width", preview_width, "image width in pixels (default: the scene's)");
+  preview->add_option("--height", preview_height, "image height in pixels (default: the scene's)");
+  preview->add_flag("--no-mp4", preview_no_mp4, "do not encode preview.mp4");
+  preview->add_flag("-q,--quiet", preview_opts.quiet, "no progress output");
+  InfoCommandOptions info_opts;
+  CLI::App* info = app.add_subcommand("info", "print what a cache file holds (grids, bubbles, metadata)");
+  info->add_option("CACHE", info_opts.path, "a cache file, DIR/cache/NNNN.vdb")->required();
+  info->add_flag("--json", info_opts.json, "print exactly one JSON object on stdout");
 
   // validate
   CLI::App* validate = app.add_subcommand("validate", "run one named accuracy case and print its metrics");
@@ -203,6 +227,18 @@ int cli_main(int argc, char** argv) {
     if (render_cmd->count("--height")) render_opts.height = render_height;
     render_opts.exr = !render_no_exr;
     run_render(render_opts);
+    return kExitOk;
+  }
+  if (preview->parsed()) {
+    if (!preview_frames.empty()) preview_opts.frames = parse_frame_range(preview_frames);
+    if (preview->count("--width")) preview_opts.width = preview_width;
+    if (preview->count("--height")) preview_opts.height = preview_height;
+    preview_opts.mp4 = !preview_no_mp4;
+    run_preview(preview_opts);
+    return kExitOk;
+  }
+  if (info->parsed()) {
+    run_info(info_opts);
     return kExitOk;
   }
   if (lookdev->parsed()) {

@@ -19,10 +19,15 @@ class Progress {
   /// Style::Terminal when `out` is a TTY, Style::Lines otherwise; Off when `quiet`.
   static Style style_for(std::FILE* out, bool quiet);
 
-  /// `total` = frames this run will simulate.
-  Progress(std::FILE* out, Style style, int total);
+  /// `total` = frames of the run; `already_done` = frames finished before this process
+  /// started (a resumed run), left out of the ETA's mean.
+  Progress(std::FILE* out, Style style, int total, int already_done = 0);
+  /// Frame k (1-based) enters `phase` ("simulate", "render"): on a terminal the line
+  /// shows it in place; plain output prints only finished frames.
+  void phase(int k, const std::string& phase);
   /// Frame k (1-based count of frames done) finished at simulated time `sim_time` (s)
-  /// after `steps` grid steps in all. ETA = mean wall time per frame x frames left.
+  /// after `steps` grid steps in all. ETA = mean wall time per frame of this process x
+  /// frames left.
   void frame_done(int k, double sim_time, int64_t steps);
   /// Ends an in-place line with a newline so later output starts on its own line.
   void finish();
@@ -31,6 +36,7 @@ class Progress {
   std::FILE* out_;
   Style style_;
   int total_;
+  int already_done_;
   bool open_line_ = false;
   Stopwatch watch_;
 };

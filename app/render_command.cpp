@@ -37,6 +37,9 @@ Scene scene_of_run_dir(const std::string& dir) {
   const std::string scene_file = j.value("scene_file", std::string());
   if (scene_file.empty()) throw InputError(run_json, 0, "scene_file", "run.json names no scene file");
   if (scene_file == "<builtin>") return builtin_default_scene();
+  // The run's own copy (DIR/scene.toml) when the original is not on this machine (a farm
+  // node that only sees the run folder); same text, so the same hash.
+  if (!fs::exists(scene_file) && fs::exists(dir + "/scene.toml")) return load_scene_file(dir + "/scene.toml");
   return load_scene_file(scene_file);
 }
 

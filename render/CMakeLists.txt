@@ -4,7 +4,7 @@ find_package(embree 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
-foreach(family image analytic geometry integrator scene lookdev validation bench)
+foreach(family image analytic geometry integrator scene lookdev validation bench preview)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/CMakeLists.txt)
     add_subdirectory(${family})
   endif()

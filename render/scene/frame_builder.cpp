@@ -211,6 +211,11 @@ RenderFrame frame_from_cache(SurfaceFrame cached, const Scene* scene) {
   f.time = cached.meta.time;
   f.water.grid = cached.grid;
   f.water.phi = std::move(cached.phi);
+  // The cached bubbles as frame_from_state packs simulation bubbles: x, y, z, radius
+  // (m), radii scaled by the scene's bubble_radius_scale when the scene is known.
+  const float scale = scene ? scene->render.bubble_radius_scale : 1.0f;
+  f.bubbles.reserve(4 * cached.bubbles.size());
+  for (const CachedBubble& b : cached.bubbles) f.add_bubble(b.position, b.radius * scale);
   if (scene) f.meshes = scene_meshes(*scene);
   return f;
 }

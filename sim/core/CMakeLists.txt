@@ -1,1 +1,1 @@
-bubbles_library(bubbles_core SOURCES error.cpp DEPS TBB::tbb)
+bubbles_library(bubbles_core SOURCES error.cpp state_archive.cpp DEPS TBB::tbb)

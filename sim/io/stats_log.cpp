@@ -1,5 +1,7 @@
 #include "sim/io/stats_log.h"
 
+#include <fstream>
+
 #include "sim/io/atomic_file.h"
 
 namespace bubbles {
@@ -39,6 +41,18 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
 }
 
 StatsLog::StatsLog(const std::string& dir) : path_(dir + "/stats.jsonl") {
+  write_file_atomic(path_, text_);
+}
+
+StatsLog::StatsLog(const std::string& dir, int last_frame) : path_(dir + "/stats.jsonl") {
+  std::ifstream in(path_);
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("frame") || !j["frame"].is_number_integer()) continue;
+    if (j["frame"].get<int>() > last_frame) continue;
+    text_ += line + "\n";
+    ++count_;
+  }
   write_file_atomic(path_, text_);
 }
 

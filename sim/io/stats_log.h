@@ -27,6 +27,10 @@ class StatsLog {
   /// Starts an empty DIR/stats.jsonl (replacing a previous run's, atomically). The
   /// folder must exist. Throws WriteError.
   explicit StatsLog(const std::string& dir);
+  /// Continues DIR/stats.jsonl of a resumed run: keeps the lines of frames
+  /// 1..last_frame (in order; lines of later frames, written by the run that was
+  /// killed, are dropped) and rewrites the file atomically. A missing file starts empty.
+  StatsLog(const std::string& dir, int last_frame);
   /// Appends `record` as one line (compact JSON, no newlines inside). Throws WriteError.
   void append(const nlohmann::json& record);
   /// Path of the stats file.

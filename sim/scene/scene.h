@@ -72,6 +72,7 @@ struct OutputSettings {
   int frames = 48;        ///< number of frames to produce
   float fps = 24.0f;      ///< frames per second of simulated time
   bool write_vdb = true;  ///< write DIR/cache/NNNN.vdb
+  int checkpoint_every = 10;  ///< frames between checkpoints DIR/checkpoint/NNNN.ckpt (0: none)
 };
 
 /// SPH bubbles ([bubbles] and [[emitter]]; Hong et al. 2008 §3.2-§4). Off unless the

@@ -396,7 +396,10 @@ std::vector<SectionSpec> build_schema() {
                         "Number of frames to simulate."),
                 key_float("fps", "1/s", Presence::Defaulted, from_float(output.fps), above_upto(0, 1000),
                           "Frames per second of simulated time."),
-                key_bool("write_vdb", output.write_vdb, "Write the level set of each frame as DIR/cache/NNNN.vdb.")},
+                key_bool("write_vdb", output.write_vdb, "Write the level set of each frame as DIR/cache/NNNN.vdb."),
+                key_int("checkpoint_every", Presence::Defaulted, output.checkpoint_every, between(0, 1000000),
+                        "Write the full solver state every N frames to DIR/checkpoint/NNNN.ckpt (the latest "
+                        "one is kept), so `bubbles run SCENE -o DIR --resume` continues a killed run; 0: never.")},
                &apply_output_section});
 
   s.push_back({"water", true, false, false,

@@ -259,6 +259,7 @@ void apply_output_section(const CheckedTable& t, Scene& scene) {
   scene.output.frames = int(t.integer("frames"));
   scene.output.fps = float(t.number("fps"));
   scene.output.write_vdb = t.boolean("write_vdb");
+  scene.output.checkpoint_every = int(t.integer("checkpoint_every"));
 }
 
 void apply_water_section(const CheckedTable& t, Scene& scene) { scene.water.push_back(read_shape(t, scene.domain)); }

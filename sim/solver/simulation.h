@@ -16,6 +16,8 @@
 namespace bubbles {
 
 class PressureProjection;
+class StateWriter;
+class StateReader;
 class ParticleLevelSet;
 class ViscositySolver;
 class BubbleSystem;
@@ -131,6 +133,19 @@ class Simulation {
   bool two_phase() const { return scene_.solver.model == FluidModel::TwoPhase; }
   /// The backend the steps run on.
   Backend backend() const { return backend_; }
+
+  /// Checkpoint (sim/core/state_archive.h; issue 7): writes every field a later step
+  /// reads, so that load_state() into a Simulation built from the same scene continues
+  /// bit-identically on the CPU backend: time, frame, step count, reference volume, level
+  /// set, velocity, the escaped air carried to the next step, the particle level set's
+  /// particles and RNG generation, and the bubbles (BubbleSystem::save_state). Fields a
+  /// step recomputes before reading (scratch, the force accumulator, which phase_forces
+  /// leaves zero, face validity) are not saved. CPU backend only (the Vulkan backend keeps
+  /// the particle level set on the device): throws InputError otherwise.
+  void save_state(StateWriter& w) const;
+  /// Restores what save_state wrote. Throws InputError naming the file and section when a
+  /// section is missing or does not fit this scene (grid size, emitters, switches).
+  void load_state(const StateReader& r);
   /// Brings the host copies (phi(), velocity(), particles, bubbles) up to date with the
   /// device (a no-op on the CPU backend; advance_frame() calls it at every frame's end).
   void sync_to_host();

@@ -6,6 +6,7 @@
 #include <string>
 #include "sim/core/error.h"
 #include "sim/core/parallel.h"
+#include "sim/core/state_archive.h"
 #include "sim/sph/reaction_feedback.h"
 
 namespace bubbles {
@@ -647,6 +648,53 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
   if (popped == 0) return;
   acc_.add_impulses(p_, impulse_, 1.0f);
   remove_flagged(&st.popped);
+  refresh_radius_range();
+}
+
+void BubbleSystem::save_state(StateWriter& w, const std::string& prefix) const {
+  const std::string k = prefix + ".";
+  const BubbleParticles& p = p_;
+  const std::vector<float>* fields[] = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.radius, &p.mass,
+                                        &p.density, &p.pressure, &p.fx, &p.fy, &p.fz};
+  for (size_t f = 0; f < std::size(fields); ++f) w.put_vector(k + "p" + std::to_string(f), *fields[f]);
+  w.put_vector(k + "ids", ids_);
+  w.put_vector(k + "trail", trail_);
+  std::vector<uint64_t> rng;
+  for (const Pcg32& g : emitter_rng_) rng.push_back(g.state()), rng.push_back(g.increment());
+  w.put_vector(k + "emitter_rng", rng);
+  w.put_vector(k + "emitter_carry", emitter_carry_);
+  const uint64_t counters[] = {next_id_, step_, refused_total_, pending_refusals_, neighbor_capped_total_,
+                               slip_capped_total_};
+  w.put(k + "counters", counters);
+  w.put(k + "time", time_);
+}
+
+void BubbleSystem::load_state(const StateReader& r, const std::string& prefix) {
+  const std::string k = prefix + ".";
+  BubbleParticles& p = p_;
+  std::vector<float>* fields[] = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.radius, &p.mass,
+                                  &p.density, &p.pressure, &p.fx, &p.fy, &p.fz};
+  for (size_t f = 0; f < std::size(fields); ++f) *fields[f] = r.get_vector<float>(k + "p" + std::to_string(f));
+  for (size_t f = 1; f < std::size(fields); ++f)
+    if (fields[f]->size() != p.x.size()) r.mismatch(k + "p" + std::to_string(f), "bubble count differs between fields");
+  ids_ = r.get_vector<uint32_t>(k + "ids");
+  trail_ = r.get_vector<OwnTrail>(k + "trail");
+  if (ids_.size() != p.x.size()) r.mismatch(k + "ids", "one id per bubble expected");
+  if (trail_.size() != p.x.size()) r.mismatch(k + "trail", "one trail per bubble expected");
+  const std::vector<uint64_t> rng = r.get_vector<uint64_t>(k + "emitter_rng");
+  if (rng.size() != 2 * emitter_rng_.size()) r.mismatch(k + "emitter_rng", "emitter count differs from the scene's");
+  for (size_t e = 0; e < emitter_rng_.size(); ++e) emitter_rng_[e].restore(rng[2 * e], rng[2 * e + 1]);
+  emitter_carry_ = r.get_vector<double>(k + "emitter_carry");
+  if (emitter_carry_.size() != emitter_rng_.size()) r.mismatch(k + "emitter_carry", "emitter count differs");
+  using Counters = std::array<uint64_t, 6>;
+  const Counters c = r.get<Counters>(k + "counters");
+  next_id_ = uint32_t(c[0]);
+  step_ = c[1];
+  refused_total_ = size_t(c[2]);
+  pending_refusals_ = size_t(c[3]);
+  neighbor_capped_total_ = size_t(c[4]);
+  slip_capped_total_ = size_t(c[5]);
+  time_ = r.get<double>(k + "time");
   refresh_radius_range();
 }
 

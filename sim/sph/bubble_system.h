@@ -98,6 +98,9 @@
 
 namespace bubbles {
 
+class StateWriter;
+class StateReader;
+
 /// What one advance() did.
 struct BubbleStepStats {
   int substeps = 0;            ///< substeps taken
@@ -208,6 +211,15 @@ class BubbleSystem {
   void finish_detached_step(float dt_grid, int substeps, size_t neighbor_capped, size_t slip_capped);
   /// Substeps taken so far (the disturbance key of the next substep).
   uint64_t substep_counter() const { return step_; }
+  /// Checkpoint (sim/core/state_archive.h): writes, as sections "<prefix>...", every part
+  /// of the state a later advance() reads: the bubbles (all SoA fields, in order), ids,
+  /// own-reaction trails, emitter RNGs and carries, the substep counter, time and the
+  /// counters. Scratch and per-step caches (neighbour grid, vorticity, reactions) are
+  /// rebuilt by advance() and not saved.
+  void save_state(StateWriter& w, const std::string& prefix) const;
+  /// Restores what save_state wrote (same settings and emitters); throws InputError
+  /// naming the file and section when a section is missing or does not fit.
+  void load_state(const StateReader& r, const std::string& prefix);
   /// Replaces the bubbles by p with ids (one per bubble) and empty own-reaction trails
   /// (output of a driver that keeps the bubbles elsewhere; radius range refreshed).
   void restore_particles(const BubbleParticles& p, std::span<const uint32_t> ids);

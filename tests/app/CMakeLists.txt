@@ -7,3 +7,17 @@ target_compile_definitions(app_cli_test PRIVATE BUBBLES_EXE="$<TARGET_FILE:bubbl
                                                 BUBBLES_VERSION="${PROJECT_VERSION}")
 target_include_directories(app_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
 add_dependencies(app_cli_test bubbles)
+
+# app_info_test: `bubbles info` on cache files the test writes, and `render DIR` of a
+# cache with bubbles (runs the built binary, as app_cli_test does).
+bubbles_test(app_info_test LABELS unit SOURCES info_test.cpp DEPS bubbles_io nlohmann_json::nlohmann_json)
+target_compile_definitions(app_info_test PRIVATE BUBBLES_EXE="$<TARGET_FILE:bubbles>")
+target_include_directories(app_info_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+add_dependencies(app_info_test bubbles)
+
+# Checkpoint and resume: kills a run with SIGKILL mid-frame and compares the resumed
+# output with an uninterrupted run's.
+bubbles_test(app_resume_test LABELS unit SOURCES resume_test.cpp DEPS bubbles_io nlohmann_json::nlohmann_json)
+target_compile_definitions(app_resume_test PRIVATE BUBBLES_EXE="$<TARGET_FILE:bubbles>")
+target_include_directories(app_resume_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+add_dependencies(app_resume_test bubbles)

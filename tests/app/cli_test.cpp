@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include "sim/io/vdb_cache.h"
 #include "sim/validation/validation.h"
+#include "run_bubbles.h"
 #include "test_dir.h"
 
 namespace bubbles {
@@ -18,30 +19,10 @@ namespace {
 
 using testing::TestDir;
 using testing::read_all;
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `bubbles ARGS` with DIR as working folder; stdout/stderr go to files, so stdout
-// is not a terminal (plain progress lines).
-/// Runs the binary in dir with args; `env` (e.g. "VAR=value") is set for it alone.
-Result run_bubbles(const TestDir& dir, const std::string& args, const std::string& env = "") {
-  const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.path().string() + "' && " + (env.empty() ? "" : "env " + env + " ") + "'" BUBBLES_EXE
-                          "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_all(out);
-  r.err = read_all(err);
-  return r;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+using testing::Result;
+using testing::contains;
+using testing::run_bubbles;
+using testing::write_text;
 
 // A 16 x 16 x 1 slab dam break: two frames take well under a second.
 const char* kTinyScene = R"(
@@ -370,15 +351,15 @@ TEST(Cli, RenderOfAMissingInputOrBadFlagExitsTwo) {
   EXPECT_TRUE(contains(frames.err, "--frames")) << frames.err;
 }
 
-// `run` of a scene with [render] renders every written frame into DIR/images/; `render
+// `run` of a scene with [render] renders every written frame into DIR/frames/; `render
 // DIR` renders the cached frames again; a cache of another scene is refused by name.
 TEST(Cli, RunRendersEachFrameAndRenderReadsTheRunFolder) {
   TestDir dir;
   write_text(dir / "pool.toml", kTinyRenderScene);
   const Result r = run_bubbles(dir, "run pool.toml -o out");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(std::filesystem::exists(dir / "out/images/0001.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "out/images/0002.exr"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/frames/0001.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/frames/0002.exr"));
   std::ifstream stats(dir / "out/stats.jsonl");
   std::string line;
   std::getline(stats, line);
@@ -405,7 +386,22 @@ TEST(Cli, RunRendersEachFrameAndRenderReadsTheRunFolder) {
   // `simulate` never renders.
   const Result sim = run_bubbles(dir, "simulate pool.toml -o simonly");
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "simonly/images"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "simonly/frames"));
+}
+
+// Farm jobs (docs/farm.md): `render DIR --frames A-B` needs only the run folder. The run
+// keeps a copy of its scene (DIR/scene.toml), used when the original file is gone.
+TEST(Cli, RenderOfAMovedRunFolderNeedsOnlyTheFolder) {
+  TestDir dir;
+  write_text(dir / "pool.toml", kTinyRenderScene);
+  ASSERT_EQ(run_bubbles(dir, "simulate pool.toml -o out -q").exit_code, 0);
+  EXPECT_EQ(read_all(dir / "out/scene.toml"), kTinyRenderScene);
+  std::filesystem::remove(dir / "pool.toml");
+  std::filesystem::rename(dir / "out", dir / "moved");
+  const Result r = run_bubbles(dir, "render moved -o part --frames 2-2 --no-exr -q");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "part/0002.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "part/0001.png"));
 }
 
 TEST(Cli, LookdevWritesEveryVariantAndALabelledContactSheet) {

@@ -2,6 +2,7 @@
 // reader, so a writer/reader pair that agree on a wrong layout is still caught.
 #include <cmath>
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
 #include <gtest/gtest.h>
 #include "sim/io/vdb_cache.h"
 #include "test_dir.h"
@@ -56,6 +57,27 @@ TEST(VdbFileFormat, SurfaceIsALevelSetGridWithCellCentredVoxels) {
   EXPECT_EQ(grid->metaValue<double>("time"), 0.125);
   EXPECT_EQ(grid->metaValue<std::string>("scene_hash"), "cafe");
   EXPECT_EQ(grid->metaValue<std::string>("version"), "9.9.9");
+}
+
+// A level set written by another tool (plain OpenVDB: no digest, file-level metadata,
+// an extra grid before ours) passes the framing check of foreign files and reads back.
+TEST(VdbFileFormat, AnotherToolsLevelSetReadsBack) {
+  TestDir dir;
+  openvdb::initialize();
+  openvdb::FloatGrid::Ptr sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(0.3f, openvdb::Vec3f(0.5f), 0.05f);
+  sphere->setName("surface");
+  openvdb::FloatGrid::Ptr other = openvdb::FloatGrid::create(1.0f);
+  other->setName("density");
+  other->tree().setValue(openvdb::Coord(1, 2, 3), 0.5f);
+  openvdb::MetaMap meta;
+  meta.insertMeta("creator", openvdb::StringMetadata("another tool"));
+  openvdb::io::File out(dir / "other.vdb");
+  out.write({other, sphere}, meta);
+  out.close();
+  const SurfaceFrame f = read_surface_vdb(dir / "other.vdb");
+  EXPECT_EQ(f.active_voxels, int64_t(sphere->activeVoxelCount()));
+  EXPECT_NEAR(f.grid.dx, 0.05f, 1e-7f);
+  EXPECT_TRUE(f.bubbles.empty());
 }
 
 }  // namespace

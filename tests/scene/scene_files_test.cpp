@@ -49,18 +49,22 @@ TEST(SceneFiles, BuiltinDefaultIsTheEmbeddedDefaultToml) {
   EXPECT_EQ(b.domain.res, f.domain.res);
 }
 
-TEST(SceneFiles, DefaultSceneIsASmallDamBreakWithPls) {
+TEST(SceneFiles, DefaultSceneIsSmallRisingBubblesThatRendersAndCheckpoints) {
+  // Issue 7: the built-in default is rising bubbles at a size that runs in minutes.
   const Scene s = builtin_default_scene();
-  EXPECT_GE(s.domain.res.x, 40);
-  EXPECT_LE(s.domain.res.x, 48);
+  EXPECT_LE(int64_t(s.domain.res.x) * s.domain.res.y * s.domain.res.z, 32 * 64 * 32);
   EXPECT_TRUE(s.solver.particle_level_set);
-  EXPECT_EQ(s.output.frames, 48);
+  EXPECT_TRUE(s.bubbles.enabled);
+  ASSERT_FALSE(s.bubbles.system.emitters.empty());
+  EXPECT_TRUE(s.render.enabled);
+  EXPECT_GT(s.output.checkpoint_every, 0);
   ASSERT_EQ(s.water.size(), 1u);
-  // Martin & Moyce column: height twice the width, against the x_min wall.
+  // Calm water over the whole floor, the emitter near the floor inside it.
   const Shape& w = s.water[0];
   EXPECT_EQ(w.kind, Shape::Kind::Box);
-  EXPECT_FLOAT_EQ(w.b.y - w.a.y, 2.0f * (w.b.x - w.a.x));
-  EXPECT_FLOAT_EQ(w.a.x, s.domain.min.x);
+  EXPECT_FLOAT_EQ(w.a.y, s.domain.min.y);
+  const auto& e = s.bubbles.system.emitters[0];
+  EXPECT_LT(e.hi.y, 0.1f * (w.b.y - w.a.y));
 }
 
 TEST(SceneFiles, DamBreakIsAnOpenTopTankWithAnAby2AColumn) {

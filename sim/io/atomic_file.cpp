@@ -1,6 +1,8 @@
 #include "sim/io/atomic_file.h"
 
+#include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
@@ -47,9 +49,29 @@ std::string atomic_temp_path(const std::string& path) {
   return path + ".tmp-" + std::to_string(::getpid());
 }
 
+namespace {
+
+// Fault injection for the full-disk test (tests/app/cli_test.cpp): with
+// BUBBLES_TEST_DISK_FULL_AFTER_BYTES=N in the environment, every write past the first N
+// bytes this process writes through write_all_fd fails with ENOSPC, as on a full disk.
+// Read once; unset (the normal case) costs one branch per write.
+int64_t disk_full_budget() {
+  static const int64_t budget = [] {
+    const char* v = std::getenv("BUBBLES_TEST_DISK_FULL_AFTER_BYTES");
+    return v ? int64_t(std::strtoll(v, nullptr, 10)) : int64_t(-1);
+  }();
+  return budget;
+}
+std::atomic<int64_t> g_bytes_written{0};
+
+}  // namespace
+
 void write_all_fd(int fd, std::string_view bytes, const std::string& label) {
   const char* p = bytes.data();
   size_t left = bytes.size();
+  if (const int64_t budget = disk_full_budget(); budget >= 0) {
+    if (g_bytes_written.fetch_add(int64_t(left)) + int64_t(left) > budget) throw_errno("write", label, ENOSPC);
+  }
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {

@@ -322,6 +322,36 @@ TEST(Cli, UnwritableOutputExitsOne) {
 
 // `render SCENE`: the still frame as PNG + EXR (with AOVs) and render.json; nothing
 // temporary left behind.
+// A full disk (simulated: every write past the first N bytes fails with ENOSPC, the
+// error a full disk gives) ends the run with exit 1 and the message, and every frame
+// finished before is intact and readable; nothing half-written is left behind.
+TEST(Cli, FullDiskExitsOneAndKeepsTheEarlierFrames) {
+  TestDir dir;
+  std::string scene = kTinyScene;
+  scene.replace(scene.find("frames = 2"), 10, "frames = 6");
+  write_text(dir / "tiny.toml", scene);
+  ASSERT_EQ(run_bubbles(dir, "simulate tiny.toml -o whole -q").exit_code, 0);
+  // A budget of about three frames' worth of files (cache + stats + run.json).
+  uintmax_t per_frame = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "whole/cache")) per_frame += e.file_size();
+  per_frame /= 6;
+  const Result r = run_bubbles(dir, "simulate tiny.toml -o full -q",
+                               "BUBBLES_TEST_DISK_FULL_AFTER_BYTES=" + std::to_string(3 * per_frame + 4000));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "No space left on device")) << r.err;
+  int kept = 0;
+  for (int f = 1; f <= 6; ++f) {
+    const std::string p = dir / ("full/cache/" + frame_file_name(f));
+    if (!std::filesystem::exists(p)) break;
+    EXPECT_NO_THROW((void)read_surface_vdb(p)) << p;
+    ++kept;
+  }
+  EXPECT_GE(kept, 1);
+  EXPECT_LT(kept, 6);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "full"))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 TEST(Cli, RenderOfASceneWritesItsStillFrameAsPngAndExr) {
   TestDir dir;
   write_text(dir / "pool.toml", kTinyRenderScene);

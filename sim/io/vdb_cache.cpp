@@ -224,7 +224,10 @@ void check_foreign_framing(const std::string& path, std::string_view bytes) {
     at += len;
   };
   const uint32_t version = u32("file version");
-  if (version < 222 || version > 300) return;  // an older or newer layout: OpenVDB's own checks only
+  // The layouts walked here are those of OpenVDB 3 to 10 (file versions 222-224); an
+  // older or newer file is refused rather than handed to OpenVDB unchecked.
+  if (version < 222 || version > 224)
+    bad_file(path, "unsupported VDB file version " + std::to_string(version) + " (this reader takes 222-224)");
   need(8 + 1 + 36, "library version, offsets flag, uuid");
   at += 8 + 1 + 36;
   const uint32_t entries = u32("metadata count");

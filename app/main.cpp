@@ -59,6 +59,8 @@ int cli_main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "simulate and render a scene (default: the built-in rising bubbles) into DIR");
   run->add_option("SCENE", run_flags.options.scene_path, "scene file (TOML); none: the built-in default scene");
   add_run_flags(run, run_flags);
+  bool run_no_exr = false;
+  run->add_flag("--no-exr", run_no_exr, "write only the PNG of each frame (no linear EXR with AOVs)");
   CLI::App* simulate = app.add_subcommand("simulate", "simulate a scene file into DIR (cache, stats)");
   simulate->add_option("SCENE", sim_flags.options.scene_path, "scene file (TOML)")->required();
   add_run_flags(simulate, sim_flags);
@@ -217,6 +219,7 @@ int cli_main(int argc, char** argv) {
     if (!f.frames.empty()) f.options.frames = parse_frame_range(f.frames);
     f.options.version = BUBBLES_VERSION;
     f.options.render_frames = run->parsed();
+    f.options.exr = !(run->parsed() && run_no_exr);
     run_simulation(f.options);
     return kExitOk;
   }

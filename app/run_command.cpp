@@ -200,7 +200,7 @@ void run_simulation(const RunOptions& o) {
                 {"origin", {scene.domain.min.x, scene.domain.min.y, scene.domain.min.z}}}},
       {"outputs",
        {{"cache", write_cache ? "cache/NNNN.vdb" : ""},
-        {"frames", write_images ? "frames/NNNN.png, frames/NNNN.exr" : ""},
+        {"frames", write_images ? (o.exr ? "frames/NNNN.png, frames/NNNN.exr" : "frames/NNNN.png") : ""},
         {"stats", "stats.jsonl"},
         {"checkpoint", checkpoints ? "checkpoint/NNNN.ckpt (every " + std::to_string(scene.output.checkpoint_every) +
                                          " frames, the latest kept)"
@@ -230,7 +230,7 @@ void run_simulation(const RunOptions& o) {
         const render::RenderFrame frame = render::frame_from_state(
             scene, sim.grid(), sim.phi(), sim.bubbles() ? &sim.bubbles()->particles() : nullptr, fs.frame, fs.time);
         const std::string stem = image_dir + "/" + frame_stem(fs.frame);
-        const FrameRenderTimes t = render_frame_to_files(frame, rs, *env, stem + ".png", stem + ".exr");
+        const FrameRenderTimes t = render_frame_to_files(frame, rs, *env, stem + ".png", o.exr ? stem + ".exr" : "");
         fs.seconds["render"] = t.build + t.render + t.write;
       }
       stats.append(frame_stats_json(fs));

@@ -15,6 +15,7 @@ struct RunOptions {
   bool quiet = false;                 ///< no progress lines
   bool render_frames = false;         ///< `run`: render each written frame when the scene has [render]
   bool resume = false;                ///< continue DIR from its latest checkpoint
+  bool exr = true;                    ///< `run`: also write the linear EXR with AOVs beside each PNG
   std::string version;                ///< bubbles version written into outputs
 };
 

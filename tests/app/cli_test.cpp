@@ -413,6 +413,12 @@ TEST(Cli, RunRendersEachFrameAndRenderReadsTheRunFolder) {
   EXPECT_TRUE(contains(foreign.err, "0001.vdb")) << foreign.err;
   EXPECT_TRUE(contains(foreign.err, "another scene")) << foreign.err;
 
+  // --no-exr: PNGs only.
+  const Result png_only = run_bubbles(dir, "run pool.toml -o pngonly --no-exr -q");
+  ASSERT_EQ(png_only.exit_code, 0) << png_only.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "pngonly/frames/0002.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "pngonly/frames/0002.exr"));
+
   // `simulate` never renders.
   const Result sim = run_bubbles(dir, "simulate pool.toml -o simonly");
   ASSERT_EQ(sim.exit_code, 0) << sim.err;

@@ -204,7 +204,8 @@ void write_frame(const std::string& path, const GridDesc& g, const Array3f& phi,
 // fuzz target, tests/fuzz). For a file without our digest (another tool's), this walks
 // the framing OpenVDB reads first (header; file-level metadata: count, then per entry
 // name, type name and value, each length-prefixed; grid count; the first grid's name and
-// type) and refuses the file when a length or count cannot fit in what is left of it.
+// type, which must be a registered grid type) and refuses the file when a length or
+// count cannot fit in what is left of it.
 // Grid contents after that are OpenVDB's to check (docs/design.md, "Files and faults").
 void check_foreign_framing(const std::string& path, std::string_view bytes) {
   size_t at = 8;  // int64 magic
@@ -241,7 +242,12 @@ void check_foreign_framing(const std::string& path, std::string_view bytes) {
   if (grids > (bytes.size() - at) / 8) bad_file(path, "damaged VDB header (grid count)");
   if (grids == 0) return;
   skip_string("grid name");
-  skip_string("grid type");
+  const uint32_t type_len = u32("grid type");
+  need(type_len, "grid type");
+  // OpenVDB appends "_HalfFloat" to the type of a grid saved at half precision.
+  std::string type(bytes.data() + at, type_len);
+  if (const size_t h = type.find("_HalfFloat"); h != std::string::npos) type.erase(h);
+  if (!openvdb::GridBase::isRegistered(type)) bad_file(path, "damaged VDB header (unknown grid type)");
 }
 
 // The whole file in memory, its digest checked before OpenVDB sees it, then parsed

@@ -36,6 +36,15 @@ void advect_velocity(const GridDesc& g, const MacVelocity& vel, float dt, Advect
                      const MacVelocity& in, MacVelocity& out, MacVelocity& scratch,
                      const Array3f* liquid_phi = nullptr);
 
+/// sample_velocity(g, vel, p) (sim/grid/mac_grid.h), bitwise equal, without
+/// TrilinearStencil's libm fmin/fmax calls: velocity (m/s) at world point p (m), each
+/// component trilinear from its faces, clamped to the grid. For per-particle loops.
+Vec3f sample_velocity_fast(const GridDesc& g, const MacVelocity& vel, const Vec3f& p);
+
+/// sample_cell(g, f, p) (sim/grid/mac_grid.h), bitwise equal, without the libm calls:
+/// trilinear value of the cell-centred field f at world point p (m), clamped to the grid.
+float sample_cell_fast(const GridDesc& g, const Array3f& f, const Vec3f& p);
+
 /// Distance (cells) from the free surface inside which MacCormack velocity advection
 /// reverts to semi-Lagrangian when a level set is given.
 inline constexpr float kMacCormackSurfaceBand = 1.0f;

@@ -8,6 +8,7 @@
 
 #include "sim/core/error.h"
 #include "sim/core/rng.h"
+#include "sim/grid/advection.h"
 #include "sim/levelset/level_set.h"
 
 namespace bubbles {
@@ -55,7 +56,7 @@ bool ParticleLevelSet::seeding_cell(float phi_c, int s) const {
 }
 
 void ParticleLevelSet::advect(const MacVelocity& vel, float dt) {
-  advect([&](const Vec3f& p, float) { return sample_velocity(grid_, vel, p); }, 0.0f, dt);
+  advect([&](const Vec3f& p, float) { return sample_velocity_fast(grid_, vel, p); }, 0.0f, dt);
 }
 
 void ParticleLevelSet::seed(const Array3f& phi) {
@@ -117,13 +118,13 @@ void ParticleLevelSet::add_particles(const Array3f& phi, const std::vector<uint1
       // Attraction to phi_goal along the normal (Enright et al. 2002, particle
       // initialisation): x <- x + lambda (phi_goal - phi(x)) N(x), lambda = 1, 1/2, ...
       float lambda = 1.0f;
-      float p = sample_cell(grid_, phi, x);
+      float p = sample_cell_fast(grid_, phi, x);
       bool placed = false;
       for (int it = 0; it < params_.attraction_iterations; ++it) {
         const Vec3f normal = normalize(sample_level_set_gradient(grid_, phi, x));
         if (normal == Vec3f(0.0f)) break;
         x = clamp_to_domain(x + normal * (lambda * (goal - p)));
-        p = sample_cell(grid_, phi, x);
+        p = sample_cell_fast(grid_, phi, x);
         const float sp = float(s) * p;
         if (sp >= b_min && sp <= b_max) {
           placed = true;
@@ -158,7 +159,7 @@ int ParticleLevelSet::correct(Array3f& phi) const {
   parallel_for(int64_t(count), [&](int64_t m) {
     const size_t q = size_t(m);
     if (s_.sign[q] > 0 && !params_.air_particles_correct) return;
-    esc[q] = float(s_.sign[q]) * sample_cell(grid_, phi, position(q)) < -s_.radius[q] ? 1 : 0;
+    esc[q] = float(s_.sign[q]) * sample_cell_fast(grid_, phi, position(q)) < -s_.radius[q] ? 1 : 0;
   });
   std::vector<size_t> list;
   for (size_t q = 0; q < count; ++q)
@@ -206,7 +207,7 @@ void ParticleLevelSet::adjust_radii(const Array3f& phi) {
   const float r_min = params_.r_min_cells * grid_.dx, r_max = params_.r_max_cells * grid_.dx;
   parallel_for(int64_t(size()), [&](int64_t m) {
     const size_t q = size_t(m);
-    s_.radius[q] = clampv(float(s_.sign[q]) * sample_cell(grid_, phi, position(q)), r_min, r_max);
+    s_.radius[q] = clampv(float(s_.sign[q]) * sample_cell_fast(grid_, phi, position(q)), r_min, r_max);
   });
 }
 
@@ -271,7 +272,7 @@ void ParticleLevelSet::reseed(const Array3f& phi) {
   std::vector<uint8_t> keep(count, 1);
   parallel_for(int64_t(count), [&](int64_t m) {
     const size_t q = size_t(m);
-    sphi[q] = float(s_.sign[q]) * sample_cell(grid_, phi, position(q));
+    sphi[q] = float(s_.sign[q]) * sample_cell_fast(grid_, phi, position(q));
     if (std::fabs(sphi[q]) > far) keep[q] = 0;
   });
 
@@ -323,7 +324,7 @@ std::vector<uint8_t> ParticleLevelSet::escaped_flags(const Array3f& phi, int sig
   parallel_for(int64_t(size()), [&](int64_t m) {
     const size_t q = size_t(m);
     if (sign != 0 && s_.sign[q] != sign) return;
-    const float sp = float(s_.sign[q]) * sample_cell(grid_, phi, position(q));
+    const float sp = float(s_.sign[q]) * sample_cell_fast(grid_, phi, position(q));
     flag[q] = sp < -params_.escape_factor * s_.radius[q] ? 1 : 0;
   });
   return flag;

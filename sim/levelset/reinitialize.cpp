@@ -57,6 +57,20 @@ float interface_distance(const GridDesc& g, const Array3f& phi, int i, int j, in
   const float p = phi(c);
   if (p == 0.0f) return 0.0f;  // on the interface
   const bool neg = negative(p);
+  // Only a 6-neighbour of the other sign brings `cap` (below) to 1 or less (a crossing
+  // fraction is at most 1): without one the cell is not an interface cell. Checked
+  // first, as it is for nearly every cell.
+  {
+    const size_t idx = phi.index(i, j, k);
+    const size_t stride[3] = {1, size_t(n.x), size_t(n.x) * size_t(n.y)};
+    bool other = false;
+    for (int a = 0; a < 3 && !other; ++a) {
+      if (!axis_active(n, a)) continue;
+      if (c[a] > 0 && negative(phi[idx - stride[a]]) != neg) other = true;
+      if (c[a] < n[a] - 1 && negative(phi[idx + stride[a]]) != neg) other = true;
+    }
+    if (!other) return -1.0f;
+  }
   float cap = 2.0f;      // nearest crossing along an axis, in cells
   double grad2 = 0.0;    // |grad phi|^2 in (m per cell)^2
   float jump = 0.0f;     // largest |forward - backward difference| over the axes (m)
@@ -90,10 +104,72 @@ float interface_distance(const GridDesc& g, const Array3f& phi, int i, int j, in
   return float(std::min(d, double(cap) * double(g.dx)));
 }
 
-/// Calls f(i,j,k) over the grid once in each of the 2^D sweep orderings (Zhao 2005):
-/// every combination of increasing/decreasing index along the active axes.
+/// The cells a sweep can change, as one i range per (j,k) row (x fastest, rows j + ny k).
+/// Every update that lowers d sets it to a Godunov solution, which is at least
+/// h / sqrt(D) >= h / 2 above its smallest neighbour (D <= 3 active axes), and only cells
+/// below `far` ever seed one. So a cell d(cell) 6-neighbour steps from the nearest frozen
+/// cell ends at d >= d(cell) h / 2 or stays at `far`: cells more than 2 far / h steps
+/// away never change, and neither do the second-order refinement's (d < limit <= far).
+/// The range of a row covers every cell within that many steps (an L-inf box, a
+/// superset) of a frozen cell; visiting only those does exactly the same updates in the
+/// same order as visiting the whole grid, where the other visits do nothing.
+struct SweepRows {
+  std::vector<int> lo, hi;  ///< per row: first and last i to visit (lo > hi: none)
+};
+
+SweepRows sweep_rows(const Vec3i& n, const std::vector<uint8_t>& frozen, int reach) {
+  const size_t rows = size_t(n.y) * size_t(n.z);
+  SweepRows r;
+  r.lo.assign(rows, n.x);
+  r.hi.assign(rows, -1);
+  // 1. Frozen extent of each row.
+  std::vector<int> flo(rows), fhi(rows);
+  parallel_for(int64_t(rows), [&](int64_t m) {
+    const uint8_t* f = frozen.data() + size_t(m) * size_t(n.x);
+    int lo = n.x, hi = -1;
+    for (int i = 0; i < n.x; ++i)
+      if (f[i]) {
+        lo = std::min(lo, i);
+        hi = i;
+      }
+    flo[size_t(m)] = lo;
+    fhi[size_t(m)] = hi;
+  });
+  // 2. Dilation by `reach` along the active axes: y, then z, then x.
+  const int ry = axis_active(n, 1) ? reach : 0, rz = axis_active(n, 2) ? reach : 0,
+            rx = axis_active(n, 0) ? reach : 0;
+  std::vector<int> ylo(rows), yhi(rows);
+  parallel_for(int64_t(rows), [&](int64_t m) {
+    const int j = int(m % n.y), k = int(m / n.y);
+    int lo = n.x, hi = -1;
+    for (int jj = std::max(j - ry, 0); jj <= std::min(j + ry, n.y - 1); ++jj) {
+      const size_t q = size_t(jj) + size_t(n.y) * size_t(k);
+      lo = std::min(lo, flo[q]);
+      hi = std::max(hi, fhi[q]);
+    }
+    ylo[size_t(m)] = lo;
+    yhi[size_t(m)] = hi;
+  });
+  parallel_for(int64_t(rows), [&](int64_t m) {
+    const int j = int(m % n.y), k = int(m / n.y);
+    int lo = n.x, hi = -1;
+    for (int kk = std::max(k - rz, 0); kk <= std::min(k + rz, n.z - 1); ++kk) {
+      const size_t q = size_t(j) + size_t(n.y) * size_t(kk);
+      lo = std::min(lo, ylo[q]);
+      hi = std::max(hi, yhi[q]);
+    }
+    if (lo <= hi) {
+      r.lo[size_t(m)] = std::max(lo - rx, 0);
+      r.hi[size_t(m)] = std::min(hi + rx, n.x - 1);
+    }
+  });
+  return r;
+}
+
+/// Calls f(i,j,k) over the cells of `rows` once in each of the 2^D sweep orderings
+/// (Zhao 2005): every combination of increasing/decreasing index along the active axes.
 template <class F>
-void for_each_sweep(Vec3i n, F&& f) {
+void for_each_sweep(Vec3i n, const SweepRows& rows, F&& f) {
   const bool active[3] = {axis_active(n, 0), axis_active(n, 1), axis_active(n, 2)};
   const int dims = int(active[0]) + int(active[1]) + int(active[2]);
   for (int s = 0; s < (1 << dims); ++s) {
@@ -101,16 +177,24 @@ void for_each_sweep(Vec3i n, F&& f) {
     int dir[3] = {1, 1, 1}, bit = 0;
     for (int a = 0; a < 3; ++a)
       if (active[a]) dir[a] = ((s >> bit++) & 1) ? -1 : 1;
-    const int k0 = dir[2] > 0 ? 0 : n.z - 1, j0 = dir[1] > 0 ? 0 : n.y - 1, i0 = dir[0] > 0 ? 0 : n.x - 1;
+    const int k0 = dir[2] > 0 ? 0 : n.z - 1, j0 = dir[1] > 0 ? 0 : n.y - 1;
     for (int k = k0; k >= 0 && k < n.z; k += dir[2])
-      for (int j = j0; j >= 0 && j < n.y; j += dir[1])
-        for (int i = i0; i >= 0 && i < n.x; i += dir[0]) f(i, j, k);
+      for (int j = j0; j >= 0 && j < n.y; j += dir[1]) {
+        const size_t row = size_t(j) + size_t(n.y) * size_t(k);
+        const int lo = rows.lo[row], hi = rows.hi[row];
+        if (lo > hi) continue;
+        if (dir[0] > 0)
+          for (int i = lo; i <= hi; ++i) f(i, j, k);
+        else
+          for (int i = hi; i >= lo; --i) f(i, j, k);
+      }
   }
 }
 
 /// Sweeps the cells of one sign in all 2^D orderings until nothing changes. `d` holds
 /// unsigned distances (m); frozen cells and cells of the other sign are only read.
-void sweep_sign(const Array3f& phi, const std::vector<uint8_t>& frozen, std::vector<float>& d, bool neg, float h) {
+void sweep_sign(const Array3f& phi, const std::vector<uint8_t>& frozen, const SweepRows& rows, std::vector<float>& d,
+                bool neg, float h) {
   const Vec3i n = phi.size();
   const bool active[3] = {axis_active(n, 0), axis_active(n, 1), axis_active(n, 2)};
   const int dims = int(active[0]) + int(active[1]) + int(active[2]);
@@ -137,7 +221,7 @@ void sweep_sign(const Array3f& phi, const std::vector<uint8_t>& frozen, std::vec
   };
   for (int round = 0; round < 4; ++round) {
     bool changed = false;
-    for_each_sweep(n, [&](int i, int j, int k) { changed |= update(i, j, k); });
+    for_each_sweep(n, rows, [&](int i, int j, int k) { changed |= update(i, j, k); });
     if (!changed) break;
   }
 }
@@ -149,8 +233,8 @@ void sweep_sign(const Array3f& phi, const std::vector<uint8_t>& frozen, std::vec
 /// fast marching methods", second-order fast marching). Values of the other sign enter
 /// with their sign (they are frozen interface cells), so the stencil reaches across the
 /// interface. Starts from the converged first-order field and replaces values in place.
-void refine_second_order(const Array3f& phi, const std::vector<uint8_t>& frozen, std::vector<float>& d, bool neg,
-                         float h, float limit, int rounds) {
+void refine_second_order(const Array3f& phi, const std::vector<uint8_t>& frozen, const SweepRows& rows,
+                         std::vector<float>& d, bool neg, float h, float limit, int rounds) {
   const Vec3i n = phi.size();
   const bool active[3] = {axis_active(n, 0), axis_active(n, 1), axis_active(n, 2)};
   const size_t stride[3] = {1, size_t(n.x), size_t(n.x) * size_t(n.y)};
@@ -208,7 +292,7 @@ void refine_second_order(const Array3f& phi, const std::vector<uint8_t>& frozen,
     }
     if (x < kInf && x >= 0.0f) d[idx] = x;
   };
-  for (int r = 0; r < rounds; ++r) for_each_sweep(n, update);
+  for (int r = 0; r < rounds; ++r) for_each_sweep(n, rows, update);
 }
 
 }  // namespace
@@ -247,14 +331,16 @@ void reinitialize(const GridDesc& g, Array3f& phi, int band_cells) {
   // 2. Fast sweeping, one task per sign. Starting from `far` clamps the result at the
   //    band edge without changing any value below it.
   const float limit = std::min(far, 4.0f * g.dx);
+  // Cells more than 2 far / dx steps from the frozen layer stay at `far` (SweepRows).
+  const SweepRows rows = sweep_rows(n, frozen, 2 * std::max(band_cells, 0) + 1);
   tbb::parallel_invoke(
       [&] {
-        sweep_sign(phi, frozen, d, true, g.dx);
-        refine_second_order(phi, frozen, d, true, g.dx, limit, 1);
+        sweep_sign(phi, frozen, rows, d, true, g.dx);
+        refine_second_order(phi, frozen, rows, d, true, g.dx, limit, 1);
       },
       [&] {
-        sweep_sign(phi, frozen, d, false, g.dx);
-        refine_second_order(phi, frozen, d, false, g.dx, limit, 1);
+        sweep_sign(phi, frozen, rows, d, false, g.dx);
+        refine_second_order(phi, frozen, rows, d, false, g.dx, limit, 1);
       });
 
   // 3. Restore the signs.

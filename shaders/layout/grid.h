@@ -62,6 +62,18 @@ struct GpuGridReduce {
 BUBBLES_GPU_ASSERT_SIZE(GpuGridReduce, BUBBLES_GPU_GRID_REDUCE_BYTES)
 BUBBLES_GPU_ASSERT_OFFSET(GpuGridReduce, a, 20)
 
+/// The force phase (grid_apply_forces_partials; sim/solver/face_forces.h): the impulse
+/// reduction (n faces, a = dt (s), b = gravity component (m/s^2), scale = face mass (kg))
+/// plus the cap on each face's reaction acceleration (bubbles.max_reaction_accel).
+struct GpuApplyForces {
+  GpuGridReduce red;  ///< as above
+  float max_accel;    ///< m/s^2 (> 0): ext is clamped to [-max_accel, max_accel]
+  uint pad0, pad1, pad2;
+};
+#define BUBBLES_GPU_APPLY_FORCES_BYTES 48
+BUBBLES_GPU_ASSERT_SIZE(GpuApplyForces, BUBBLES_GPU_APPLY_FORCES_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuApplyForces, max_accel, 32)
+
 /// Max cell speed partials (grid_max_speed_partials): the grid plus the reduction.
 struct GpuMaxSpeed {
   GpuGrid grid;        ///< the cell grid

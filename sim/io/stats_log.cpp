@@ -30,6 +30,7 @@ nlohmann::json frame_stats_json(const FrameStats& s) {
       {"bubbles_refused", s.bubbles_refused},
       {"bubbles_neighbor_capped", s.bubbles_neighbor_capped},
       {"bubbles_slip_capped", s.bubbles_slip_capped},
+      {"bubbles_reactions_capped", s.bubbles_reactions_capped},
       {"backend", s.backend},
       {"seconds", seconds},
   };

@@ -436,6 +436,7 @@ std::vector<SectionSpec> build_schema() {
   const BubbleSystemSettings bs{};
   const BubblePreset& pr = bs.preset;
   const SphForceParams& sp = bs.sph;
+  const BubbleScene bscene{};
   s.push_back({"bubbles", false, false, false,
                "SPH bubbles too small for the grid (Hong et al. 2008, sections 3.2-4), coupled both ways to "
                "the water: drag (eq. 5) and lift (eq. 6) act on the bubbles and their reactions on the grid, "
@@ -522,6 +523,13 @@ std::vector<SectionSpec> build_schema() {
                           "Cap on a bubble's speed relative to the water after each substep; the removed "
                           "momentum goes to the water. 0 turns it off. Default 2 m/s, 3-6 times any steady "
                           "bubble slip (stats.jsonl: bubbles_slip_capped)."),
+                key_float("max_reaction_accel", "m/s^2", Presence::Defaulted,
+                          from_float(bscene.max_reaction_accel), above_upto(0, 1e6),
+                          "Cap on each grid face's reaction acceleration (drag and lift on the water, once "
+                          "per grid step); the momentum reported is the capped one. In the dilute model a "
+                          "cell's water gets about its bubbles' buoyancy rho_w g V_air, i.e. g times the "
+                          "cell's air fraction per unit water mass, which means nothing past a fraction of 1; "
+                          "default 2 g = 19.62 m/s^2 (stats.jsonl: bubbles_reactions_capped)."),
                 key_bool("self_induced_correction", bs.self_induced_correction,
                          "Drag and lift see the water without the bubble's own reaction (the self-induced "
                          "velocity of point-particle two-way coupling, docs/bubbles.md §7). Off: bubbles "

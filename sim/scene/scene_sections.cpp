@@ -314,6 +314,7 @@ void apply_bubbles_section(const CheckedTable& t, Scene& scene) {
   const double dx = scene.domain.dx;
   std::tie(b.radius_min, b.radius_max) = read_radii(t, 0.3 * dx, 0.8 * dx, dx);
   b.escaped_air = t.boolean("escaped_air");
+  b.max_reaction_accel = float(t.number("max_reaction_accel"));
 
   BubbleSystemSettings& s = b.system;
   s.seed = scene.seed;

@@ -1,4 +1,4 @@
-set(solver_sources simulation.cpp simulation_state.cpp)
+set(solver_sources simulation.cpp simulation_state.cpp face_forces.cpp)
 set(solver_deps bubbles_grid bubbles_pressure bubbles_viscosity bubbles_levelset bubbles_sph bubbles_scene bubbles_backend)
 if(BUBBLES_ENABLE_VULKAN)
   # The Vulkan backend of the step (device_stepper.h) uses each kernel family that exists.

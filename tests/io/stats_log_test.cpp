@@ -33,6 +33,7 @@ FrameStats sample_stats(int frame) {
   s.bubbles_refused = 1;
   s.bubbles_neighbor_capped = 2;
   s.bubbles_slip_capped = 3;
+  s.bubbles_reactions_capped = 4;
   s.backend = "cpu";
   s.seconds = {{"advect", 0.5}, {"project", 1.25}};
   return s;
@@ -60,10 +61,11 @@ TEST(StatsLog, RecordHasEveryDocumentedFieldWithItsValue) {
   EXPECT_EQ(j.at("bubbles_refused"), 1);
   EXPECT_EQ(j.at("bubbles_neighbor_capped"), 2);
   EXPECT_EQ(j.at("bubbles_slip_capped"), 3);
+  EXPECT_EQ(j.at("bubbles_reactions_capped"), 4);
   EXPECT_EQ(j.at("backend"), "cpu");
   EXPECT_EQ(j.at("seconds").at("advect"), 0.5);
   EXPECT_EQ(j.at("seconds").at("project"), 1.25);
-  EXPECT_EQ(j.size(), 22u);
+  EXPECT_EQ(j.size(), 23u);
 }
 
 TEST(StatsLog, EachAppendAddsOneLineThatParsesBack) {

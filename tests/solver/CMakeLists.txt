@@ -4,4 +4,4 @@ bubbles_test(test_two_phase LABELS unit SOURCES test_two_phase.cpp DEPS bubbles_
 bubbles_test(test_two_phase_slow LABELS slow SOURCES test_two_phase_slow.cpp DEPS bubbles_solver bubbles_scene)
 bubbles_test(test_bubbles LABELS unit SOURCES test_bubbles.cpp DEPS bubbles_solver bubbles_sph)
 bubbles_test(test_bubbles_slow LABELS slow SOURCES test_bubbles_slow.cpp DEPS bubbles_solver bubbles_scene)
-bubbles_test(test_reaction_feedback LABELS unit SOURCES test_reaction_feedback.cpp DEPS bubbles_sph)
+bubbles_test(test_reaction_feedback LABELS unit SOURCES test_reaction_feedback.cpp DEPS bubbles_sph bubbles_solver)

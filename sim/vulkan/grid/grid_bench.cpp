@@ -9,6 +9,7 @@
 #include "sim/core/parallel.h"
 #include "sim/grid/advection.h"
 #include "sim/grid/extrapolation.h"
+#include "sim/solver/face_forces.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/grid/grid_kernels.h"
 
@@ -77,6 +78,7 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
     const OpenBoundaryValue air{st.solids.walls, 5 * g.dx};
     const Vec3f gravity(0.0f, -9.81f, 0.0f);
     const double mass = double(g.cell_volume()) * 1000.0;
+    const float kMaxAccel = 2.0f * 9.81f;  // m/s^2, the default of bubbles.max_reaction_accel
     const double F = double(face_count(g)) * 4.0, C = double(DeviceField::count_of(res)) * 4.0;  // bytes per array set
     const std::string size = std::to_string(res.x) + "x" + std::to_string(res.y) + "x" + std::to_string(res.z);
     // Large sizes run once (no warm-up call), as the issue asks.
@@ -131,7 +133,7 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
           Array3f& ua = u[a];
           Array3f& ea = ext[a];
           imp[a] = parallel_sum(int64_t(ua.count()), [&](int64_t n) {
-            const float e = ea[size_t(n)];
+            const float e = cap_reaction(ea[size_t(n)], kMaxAccel);
             ua[size_t(n)] += dt * (gravity[a] + e);
             ea[size_t(n)] = 0.0f;
             return mass * double(dt) * double(e);
@@ -159,7 +161,7 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
       valid0[size_t(a)] = upload_mask(*ctx, st.valid[size_t(a)], g.face_res(a));
       valid[size_t(a)] = DeviceMask(*ctx, g.face_res(a));
     }
-    Buffer result(*ctx, 3 * sizeof(double));
+    Buffer result(*ctx, 3 * sizeof(double)), capped(*ctx, sizeof(uint32_t));
     Stream s(*ctx);
     for (int a = 0; a < 3; ++a) s.fill(ext[a].buf, 0u);
     s.submit();
@@ -188,7 +190,7 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
       s.submit();
     });
     time("apply_forces", b_forces, [&] {
-      k.apply_forces(s, u, ext, gravity, dt, mass, result);
+      k.apply_forces(s, u, ext, gravity, dt, mass, kMaxAccel, result, capped);
       s.submit();
     });
     time("max_speed", b_speed, [&] {

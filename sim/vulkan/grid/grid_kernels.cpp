@@ -47,7 +47,7 @@ GridKernels::GridKernels(Context& ctx, const GridDesc& g)
       enforce_(ctx, "grid_enforce_solid_velocity", 2, sizeof(GpuEnforceSolid)),
       ring_(ctx, "grid_extend_ring", 3, sizeof(GpuExtendRing)),
       known_(ctx, "grid_known_from_solid", 2, sizeof(GpuGridReduce)),
-      forces_(ctx, "grid_apply_forces_partials", 3, sizeof(GpuGridReduce)),
+      forces_(ctx, "grid_apply_forces_partials", 4, sizeof(GpuApplyForces)),
       sum_final_(ctx, "grid_reduce_sum_final", 2, sizeof(GpuGridReduce)),
       max_speed_(ctx, "grid_max_speed_partials", 5, sizeof(GpuMaxSpeed)),
       max_final_(ctx, "grid_reduce_max_final", 2, sizeof(GpuGridReduce)),
@@ -161,15 +161,18 @@ void GridKernels::sum_final(Stream& s, uint32_t partials, uint32_t offset, uint3
 }
 
 void GridKernels::apply_forces(Stream& s, DeviceMac& u, DeviceMac& ext, Vec3f gravity, float dt, double face_mass,
-                               Buffer& impulse3) {
-  BUBBLES_CHECK(impulse3.bytes() >= 3 * sizeof(double));
+                               float max_accel, Buffer& impulse3, Buffer& capped) {
+  BUBBLES_CHECK(impulse3.bytes() >= 3 * sizeof(double) && capped.bytes() >= sizeof(uint32_t));
+  s.fill(capped, 0u, sizeof(uint32_t));
   for (int a = 0; a < 3; ++a) {
     BUBBLES_CHECK(u[a].res == grid_.face_res(a) && ext[a].res == u[a].res);
     const uint32_t groups = chunks(u[a].count());
-    GpuGridReduce op = reduce_op(u[a].count_u32(), uint(a) * partial_stride_, 0, face_mass);
-    op.a = dt;
-    op.b = gravity[a];
-    s.dispatch(forces_, {&u[a].buf, &ext[a].buf, &partials_}, op, groups);
+    GpuApplyForces op{};
+    op.red = reduce_op(u[a].count_u32(), uint(a) * partial_stride_, 0, face_mass);
+    op.red.a = dt;
+    op.red.b = gravity[a];
+    op.max_accel = max_accel;
+    s.dispatch(forces_, {&u[a].buf, &ext[a].buf, &partials_, &capped}, op, groups);
     sum_final(s, groups, uint(a) * partial_stride_, uint(a), 1.0, impulse3);
   }
 }

@@ -56,11 +56,13 @@ class GridKernels {
   /// Mirrors extrapolate_into_solids: for `layers` rings, obstacle cells next to known
   /// cells take the mean of their known 6-neighbours (field: cells).
   void extrapolate_into_solids(Stream& s, const DeviceSolids& solids, DeviceField& field, int layers);
-  /// The force phase of Simulation::step (eq. 1, f term): u_a += dt (g_a + ext_a),
-  /// ext_a = 0, and impulse3[a] (3 doubles, N s) = sum over faces of face_mass (kg) dt ext_a,
-  /// summed in double by a fixed tree (deterministic).
+  /// The force phase of Simulation::step (eq. 1, f term; apply_face_forces):
+  /// u_a += dt (g_a + cap(ext_a)), cap = clamp to [-max_accel, max_accel] (m/s^2, > 0),
+  /// ext_a = 0; impulse3[a] (3 doubles, N s) = sum over faces of face_mass (kg) dt cap(ext_a),
+  /// summed in double by a fixed tree (deterministic); capped[0] (a uint32, zeroed here)
+  /// = the number of clamped faces (exact).
   void apply_forces(Stream& s, DeviceMac& u, DeviceMac& ext, Vec3f gravity, float dt, double face_mass,
-                    Buffer& impulse3);
+                    float max_accel, Buffer& impulse3, Buffer& capped);
   /// Simulation::max_speed: max over cells with phi < near (m; +inf: all cells) of
   /// |cell_velocity| (m/s), as a double into out[0]. Exact (max is order-independent).
   void max_speed(Stream& s, const DeviceMac& u, const DeviceField& phi, float near, Buffer& out);

@@ -23,6 +23,7 @@
 #include "sim/grid/two_phase.h"
 #include "sim/levelset/level_set.h"
 #include "sim/scene/shapes.h"
+#include "sim/solver/face_forces.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/grid/grid_kernels.h"
 #include "tests/vulkan/vulkan_test_context.h"
@@ -274,40 +275,72 @@ TEST_F(GridKernelsTest, ExtrapolateIntoSolidsMatchesCpu) {
   expect_field_near(phi, d.read(), "extrapolate_into_solids");
 }
 
-TEST_F(GridKernelsTest, ApplyForcesMatchesCpuAndSumsTheImpulseInDouble) {
-  const GridDesc& g = sc_.g;
-  const Vec3f gravity(0.5f, -9.81f, 0.25f);
-  const double mass = double(g.cell_volume()) * 1000.0;
-  // The CPU force phase of Simulation::step.
-  MacVelocity u = sc_.vel, ext = sc_.ext;
-  double impulse[3];
+/// The CPU force phase (Simulation::phase_forces, sim/solver/face_forces.h) written out
+/// face by face: u, ext updated in place, the impulse per axis and the clamped faces.
+struct CpuForces {
+  double impulse[3] = {0, 0, 0};
+  int64_t capped = 0;
+};
+CpuForces cpu_forces(MacVelocity& u, MacVelocity& ext, Vec3f gravity, float dt, double mass, float max_accel) {
+  CpuForces r;
   for (int a = 0; a < 3; ++a) {
     double sum = 0;  // the CPU sums in 4096-element chunks; the order differs within 1e-12
     for (size_t n = 0; n < u[a].count(); ++n) {
-      const float e = ext[a][n];
-      u[a][n] += sc_.dt * (gravity[a] + e);
+      const float raw = ext[a][n];
+      if (raw > max_accel || raw < -max_accel) ++r.capped;
+      const float e = cap_reaction(raw, max_accel);
+      u[a][n] += dt * (gravity[a] + e);
       ext[a][n] = 0.0f;
-      sum += mass * double(sc_.dt) * double(e);
+      sum += mass * double(dt) * double(e);
     }
-    impulse[a] = sum;
+    r.impulse[a] = sum;
   }
-  DeviceMac du = upload(sc_.vel), dext = upload(sc_.ext);
-  Buffer imp(*ctx_, 3 * sizeof(double));
-  Stream s(*ctx_);
-  k_->apply_forces(s, du, dext, gravity, sc_.dt, mass, imp);
+  return r;
+}
+
+/// Runs apply_forces on the device and compares u and ext bitwise, the clamped-face count
+/// exactly and the impulse to kSumTol relative, against cpu_forces.
+void expect_forces_match(Context& ctx, GridKernels& k, const Scene& sc, float max_accel, int64_t want_capped_min) {
+  const GridDesc& g = sc.g;
+  const Vec3f gravity(0.5f, -9.81f, 0.25f);
+  const double mass = double(g.cell_volume()) * 1000.0;
+  MacVelocity u = sc.vel, ext = sc.ext;
+  const CpuForces want = cpu_forces(u, ext, gravity, sc.dt, mass, max_accel);
+  EXPECT_GE(want.capped, want_capped_min);
+  DeviceMac du(ctx, g), dext(ctx, g);
+  du.upload(sc.vel);
+  dext.upload(sc.ext);
+  Buffer imp(ctx, 3 * sizeof(double)), capped(ctx, sizeof(uint32_t));
+  Stream s(ctx);
+  k.apply_forces(s, du, dext, gravity, sc.dt, mass, max_accel, imp, capped);
   s.submit();
   MacVelocity got_u, got_ext;
   du.download(got_u);
   dext.download(got_ext);
   const std::vector<double> got = imp.read<double>();
+  EXPECT_EQ(int64_t(capped.read<uint32_t>()[0]), want.capped) << "clamped faces, max_accel " << max_accel;
   for (int a = 0; a < 3; ++a) {
-    // One multiply and one add per face, unfused on both sides: bitwise.
-    EXPECT_EQ(u[a].vector(), got_u[a].vector()) << "u component " << a;
+    // Two compares, one multiply and one add per face, unfused on both sides: bitwise.
+    EXPECT_EQ(u[a].vector(), got_u[a].vector()) << "u component " << a << ", max_accel " << max_accel;
     EXPECT_EQ(ext[a].vector(), got_ext[a].vector()) << "ext component " << a;
     double scale = 0;
-    for (size_t n = 0; n < sc_.ext[a].count(); ++n) scale += std::fabs(mass * double(sc_.dt) * double(sc_.ext[a][n]));
-    EXPECT_NEAR(got[size_t(a)], impulse[a], kSumTol * scale) << "impulse " << a;
+    for (size_t n = 0; n < sc.ext[a].count(); ++n) scale += std::fabs(mass * double(sc.dt) * double(sc.ext[a][n]));
+    EXPECT_NEAR(got[size_t(a)], want.impulse[a], kSumTol * scale) << "impulse " << a;
   }
+}
+
+TEST_F(GridKernelsTest, ApplyForcesMatchesCpuAndSumsTheImpulseInDouble) {
+  // ext is uniform in [-2, 2] m/s^2: a cap of 1e6 (the scene's upper bound) clamps nothing.
+  expect_forces_match(*ctx_, *k_, sc_, 1e6f, 0);
+}
+
+TEST_F(GridKernelsTest, ApplyForcesClampsAndCountsTheReactionsAboveTheCapLikeTheCpu) {
+  // A cap of 1 m/s^2 clamps about half of the faces of ext ~ U[-2, 2]; at least a quarter
+  // of the ~46k faces must be clamped for the test to exercise the clamp.
+  const GridDesc& g = sc_.g;
+  int64_t faces = 0;
+  for (int a = 0; a < 3; ++a) faces += int64_t(DeviceField::count_of(g.face_res(a)));
+  expect_forces_match(*ctx_, *k_, sc_, 1.0f, faces / 4);
 }
 
 TEST_F(GridKernelsTest, MaxSpeedMatchesCpuOverNearWaterAndAllCells) {
@@ -499,6 +532,7 @@ TEST_F(GridKernelsTest, ThreeChainedStepsStayWithinTolerance) {
   DeviceField dphi = upload(phi), dphi_tmp(*ctx_, g.res), dphi_scratch(*ctx_, g.res);
   const DeviceSolids solids(*ctx_, g, sc_.solids);
   Buffer imp(*ctx_, 3 * sizeof(double)), speed(*ctx_, sizeof(double)), volume(*ctx_, sizeof(double));
+  Buffer capped(*ctx_, sizeof(uint32_t));
   for (int step = 0; step < 3; ++step) {
     // CPU.
     advect_velocity(g, vel, dt, AdvectionScheme::MacCormack, vel, tmp, scratch, &phi);
@@ -525,7 +559,7 @@ TEST_F(GridKernelsTest, ThreeChainedStepsStayWithinTolerance) {
     k_->advect_velocity(s, dvel, dt, AdvectionScheme::MacCormack, dvel, dtmp, dscratch, &dphi);
     std::swap(dvel, dtmp);
     k_->enforce_solid_velocity(s, solids, dvel);
-    k_->apply_forces(s, dvel, dext, gravity, dt, mass, imp);
+    k_->apply_forces(s, dvel, dext, gravity, dt, mass, 1e6f, imp, capped);
     k_->extrapolate_velocity(s, dvel, dvalid, 4);
     k_->enforce_solid_velocity(s, solids, dvel);
     k_->advect_cell_field(s, dvel, dt, AdvectionScheme::MacCormack, dphi, dphi_tmp, dphi_scratch, &air);

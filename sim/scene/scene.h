@@ -82,6 +82,10 @@ struct BubbleScene {
   bool escaped_air = true;     ///< escaped air particles of the particle level set become bubbles
   float radius_min = 0.0f;     ///< default emitter radii (m); 0.3 dx unless given
   float radius_max = 0.0f;     ///< m; 0.8 dx unless given
+  /// Cap (m/s^2) on each face's reaction acceleration in the force phase (the external
+  /// hook, Simulation::phase_forces; sim/solver/face_forces.h): about g times the cell's
+  /// air fraction in the dilute model, which means nothing past a fraction of 1. 2 g.
+  float max_reaction_accel = 2.0f * 9.81f;
   BubbleSystemSettings system; ///< everything the bubble driver takes (seed = scene seed)
 };
 
@@ -90,6 +94,7 @@ struct Scene {
   std::string name;           ///< from the file name or [scene] name
   std::string source_file;    ///< path it was loaded from ("<builtin>" for the default)
   std::string hash;           ///< hex hash of the file text (cache identity)
+  std::string source_text;    ///< the file text the scene was parsed from (hash input; run folders keep a copy)
   uint64_t seed = 1;
   DomainDesc domain;
   std::vector<Shape> water;       ///< union of shapes = initial water

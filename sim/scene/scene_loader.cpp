@@ -309,6 +309,7 @@ Scene load_scene_text(const std::string& text, const std::string& file_label, co
   Scene scene;
   scene.source_file = file_label;
   scene.hash = scene_text_hash(text);
+  scene.source_text = text;
   scene.name = std::filesystem::path(file_label).stem().string();
   if (scene.name.empty()) scene.name = "scene";
   for (const SectionSpec& s : scene_schema()) {

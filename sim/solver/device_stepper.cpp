@@ -324,9 +324,11 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
       }
       const double mass = double(m.grid.cell_volume()) * scene.solver.density;
       m.on_device(sim, "forces", kVel | kExt, kVel | kExt, [&](gpu::Stream& s) {
-        m.grid_kernels->apply_forces(s, m.vel, m.ext, scene.gravity, dt, mass, m.scalars);
+        m.grid_kernels->apply_forces(s, m.vel, m.ext, scene.gravity, dt, mass, scene.bubbles.max_reaction_accel,
+                                     m.scalars, m.counts);
       });
       for (int a = 0; a < 3; ++a) st.external_impulse[size_t(a)] = m.read_double(a);
+      st.reactions_capped = int(m.read_count());
     } else
 #endif
       m.on_host(sim, kVel | kPhi | kExt, kVel | kPhi | kExt, [&] { sim.phase_forces(dt, st); });
@@ -366,7 +368,7 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
       const unsigned groups = free_surface ? kVel | kFaceValid : kVel;
       m.on_device(sim, "extrapolate", groups, groups, [&](gpu::Stream& s) {
         if (free_surface)
-          m.grid_kernels->extrapolate_velocity(s, m.vel, m.face_valid, scene.solver.extrapolation_layers);
+          m.grid_kernels->extrapolate_velocity(s, m.vel, m.face_valid, sim.extrapolation_layers());
         m.grid_kernels->enforce_solid_velocity(s, m.solids, m.vel);
         m.grid_kernels->count_nonfinite(s, m.vel, m.counts);
       });

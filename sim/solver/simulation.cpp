@@ -16,6 +16,7 @@
 #include "sim/levelset/particle_level_set.h"
 #include "sim/levelset/reinitialize.h"
 #include "sim/scene/memory_estimate.h"
+#include "sim/solver/face_forces.h"
 #include "sim/sph/bubble_system.h"
 #ifdef BUBBLES_HAVE_VULKAN
 #include "sim/solver/device_stepper.h"
@@ -176,6 +177,14 @@ double Simulation::stable_dt_for(double speed) const {
   const double umax = speed + std::sqrt(5.0 * grid_.dx * double(length(scene_.gravity)));
   double dt = scene_.solver.max_dt;
   if (umax > 0) dt = std::min(dt, double(scene_.solver.cfl) * grid_.dx / umax);
+  // Gravity waves, whatever the cfl: the surface moves explicitly (level-set advection)
+  // under a pressure that gravity sets, an oscillator of the dispersion relation
+  // omega^2 = |g| k, fastest for the shortest wave the grid holds (k = pi / dx). Any
+  // explicit oscillator needs omega dt <= 2; past it still water in a tank grows
+  // spurious waves and loses volume (measured: 12^3 cm tank, cfl 5 and 10;
+  // `bubbles validate stress --case max-cfl`). Below cfl ~2.5 the CFL term is smaller.
+  const double g = double(length(scene_.gravity));
+  if (g > 0) dt = std::min(dt, 2.0 * std::sqrt(double(grid_.dx) / (M_PI * g)));
   const SolverSettings& sv = scene_.solver;
   if (sv.surface_tension > 0) {
     // Capillary waves (Brackbill, Kothe & Zemach 1992, eq. 61): dt < sqrt(rho_mean dx^3 /
@@ -311,22 +320,15 @@ void Simulation::phase_advect(float dt) {
 
 void Simulation::phase_forces(float dt, StepStats& st) {
   apply_sources();
-  // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step.
-  // The momentum the hook adds is summed (double) with the densities its reactions were
-  // divided by, so the coupling's momentum balance can be checked (StepStats).
+  // Eq. (1), f term: gravity plus the external hook (bubble reactions), once per step,
+  // each face's reaction capped at bubbles.max_reaction_accel (face_forces.h). The
+  // momentum the hook adds (the capped reactions) is summed (double) with the densities
+  // its reactions were divided by, so the coupling's momentum balance can be checked.
   const double mass = double(grid_.cell_volume()) * scene_.solver.density;  // kg per face
-  for (int a = 0; a < 3; ++a) {
-    const float ga = scene_.gravity[a];
-    Array3f& u = vel_[a];
-    Array3f& ext = external_[a];
-    // One pass: each element is updated by exactly one chunk of the deterministic sum.
-    st.external_impulse[size_t(a)] = parallel_sum(int64_t(u.count()), [&](int64_t n) {
-      const float e = ext[size_t(n)];
-      u[size_t(n)] += dt * (ga + e);
-      ext[size_t(n)] = 0.0f;
-      return mass * double(dt) * double(e);
-    });
-  }
+  const FaceForcesResult r =
+      apply_face_forces(vel_, external_, scene_.gravity, dt, mass, scene_.bubbles.max_reaction_accel);
+  st.external_impulse = r.impulse;
+  st.reactions_capped = int(r.capped);
 }
 
 void Simulation::phase_viscosity(float dt, StepStats& st) {
@@ -363,11 +365,19 @@ void Simulation::phase_project(float dt, StepStats& st) {
   st.pressure_residual = r.residual;
 }
 
+int Simulation::extrapolation_layers() const {
+  // A back-trace from water may travel cfl cells, plus gravity's g dt^2 in a step from
+  // rest, plus the 2-cell stencil of MacCormack: the air it lands in must hold the
+  // extrapolated velocity, else it reads the stale, unprojected one.
+  const int reach = int(std::ceil(double(scene_.solver.cfl))) + 2;
+  return std::max(scene_.solver.extrapolation_layers, reach);
+}
+
 void Simulation::phase_extrapolate() {
   // Two-phase velocity is solved everywhere: nothing to extrapolate.
   if (!two_phase()) {
     face_valid_ = projection_->face_valid();
-    extrapolate_velocity(vel_, face_valid_, scene_.solver.extrapolation_layers);
+    extrapolate_velocity(vel_, face_valid_, extrapolation_layers());
   }
   enforce_solid_velocity(grid_, solids_, vel_);
   // Checked before the level set and its particles move with it.
@@ -527,6 +537,7 @@ FrameStats Simulation::advance_frame() {
     fs.bubbles_refused += st.bubbles_refused;
     fs.bubbles_neighbor_capped += st.bubbles_neighbor_capped;
     fs.bubbles_slip_capped += st.bubbles_slip_capped;
+    fs.bubbles_reactions_capped += st.reactions_capped;
     speed = current_speed();
     if (speed > kExplodedSpeed) {
       std::ostringstream s;

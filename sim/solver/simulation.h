@@ -37,6 +37,9 @@ struct StepStats {
   int bubbles_refused = 0;         ///< new bubbles refused by the cap
   int bubbles_neighbor_capped = 0; ///< bubble-substeps whose SPH sums hit bubbles.max_neighbors
   int bubbles_slip_capped = 0;     ///< bubble-substeps whose slip hit bubbles.max_slip_speed
+  /// Faces whose external (reaction) acceleration the force phase clamped to
+  /// bubbles.max_reaction_accel (sim/solver/face_forces.h); 0 in dilute flows.
+  int reactions_capped = 0;
   /// Vulkan backend: bytes copied between host and device in this step (0 on the CPU
   /// backend, and 0 on the device once every phase of the scene runs there).
   double transfer_bytes = 0;
@@ -62,6 +65,7 @@ struct FrameStats {
   int bubble_substeps_max = 0;     ///< most SPH substeps in one grid step of the frame
   int bubbles_emitted = 0, bubbles_from_air = 0, bubbles_popped = 0, bubbles_refused = 0;  ///< frame totals
   int bubbles_neighbor_capped = 0, bubbles_slip_capped = 0;  ///< frame totals (safety caps, 0 normally)
+  int bubbles_reactions_capped = 0;  ///< frame total of StepStats::reactions_capped (safety cap, 0 normally)
   std::string backend = "cpu";
   /// Vulkan backend: the step phases that ran on the device this frame, and the bytes
   /// copied between host and device (per frame, output read-back included).
@@ -93,6 +97,12 @@ class Simulation {
   /// Steps until the next frame boundary (1/fps of simulated time) and reports it.
   /// Throws NumericalError naming the frame, step and field if a NaN or blow-up appears.
   FrameStats advance_frame();
+  /// Wall seconds per phase of the steps since the current frame began (advance_frame
+  /// clears them at its start; step() adds to them). `bench step` reads one step's.
+  const PhaseTimes& phase_seconds() const { return phases_; }
+  /// Rings of faces the free-surface velocity is extended into the air: the scene's
+  /// solver.extrapolation_layers, at least ceil(cfl) + 2 (what a back-trace can reach).
+  int extrapolation_layers() const;
 
   const Scene& scene() const { return scene_; }
   const GridDesc& grid() const { return grid_; }
@@ -109,7 +119,8 @@ class Simulation {
   /// Pressure (Pa) of the last projection, cell-centred.
   const Array3f& pressure() const;
   /// External-force hook: face-centred accelerations (m/s^2) added to the velocity once
-  /// in the next step's force phase, then cleared (the bubbles' reactions go here).
+  /// in the next step's force phase, each clamped to +-bubbles.max_reaction_accel, then
+  /// cleared (the bubbles' reactions go here).
   MacVelocity& external_acceleration() { return external_; }
   /// SPH bubbles (Hong et al. 2008 §3.2-§4), or nullptr when the scene has none.
   const BubbleSystem* bubbles() const { return bubbles_.get(); }

@@ -318,7 +318,7 @@ PairPath run_pair(const ZigzagSetup& z, bool vorticity_on, std::FILE* trace) {
   // through the cell centre), both bubbles at rest. CHOICE: the centred release keeps
   // the pair's centre on that axis by symmetry, so the sideways drift that an off-centre
   // release gets from its asymmetric trilinear stencil (the same with eq. 7 on and off;
-  // measured in docs/validation.md) does not mask the meander.
+  // measured in docs/validation-cases.md) does not mask the meander.
   const float sx = z.centred ? 0.5f : 0.37f, sz = z.centred ? 0.5f : 0.61f;
   const Vec3f centre((float(z.width / 2) + sx) * dx, 2.5f * dx, (float(z.width / 2) + sz) * dx);
   const Vec3f half(float(0.5 * z.d0 * std::cos(z.axis_angle)), 0.0f, float(0.5 * z.d0 * std::sin(z.axis_angle)));

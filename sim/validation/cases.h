@@ -80,6 +80,15 @@ nlohmann::json run_zigzag(const ValidateOptions& o);
 /// options res, steps, layout interior|walls.
 nlohmann::json run_coupling_momentum(const ValidateOptions& o);
 
+/// The hard-case matrix (issue 8; stress_cases.cpp): extreme scenes (density ratio 1000,
+/// max CFL, 100 000 bubbles in one cell, corners and obstacles, empty domain, full of
+/// water, strong cohesion, radii at both ends of the allowed range) each stepped in the
+/// full Simulation. Per case: finished, nan_seen, max_kinetic_energy (J, water + bubbles),
+/// volume_drift_percent (null without water), steps, seconds, pass; "res" is the per-axis
+/// largest grid (cells) of the cases run. Options case (one case only; InputError naming
+/// the cases otherwise), steps (grid steps of every case run, in [1, 10000]; default per case).
+nlohmann::json run_stress(const ValidateOptions& o);
+
 /// cpu vs vulkan backend after K grid steps of a scene (issue 6); options scene, steps.
 nlohmann::json run_parity(const ValidateOptions& o);
 

@@ -28,6 +28,9 @@ const std::vector<ValidationCase>& validation_cases() {
        &run_zigzag},
       {"coupling-momentum", "Bubble momentum + grid exchange over 100 grid steps, gravity off: relative change",
        {"res", "steps", "layout"}, &run_coupling_momentum},
+      {"stress", "Hard-case matrix (density ratio 1000, max CFL, crowded cell, corners, empty, full, cohesion, radii): "
+                 "finite, energy, volume drift",
+       {"case", "steps"}, &run_stress},
       {"parity", "The same scene stepped on the cpu and vulkan backends: max relative difference per field",
        {"scene", "steps"}, &run_parity},
   };

@@ -2,7 +2,7 @@
 /// Named accuracy cases behind `bubbles validate CASE`. Each case runs one published
 /// benchmark, prints nothing, and returns one JSON object with its metrics plus
 /// "case", "res" and "seconds" (wall time). Field names never change once released;
-/// docs/validation.md lists them.
+/// docs/validation-cases.md lists them.
 #include <map>
 #include <string>
 #include <vector>

@@ -16,7 +16,7 @@ class TerminalVelocitySweep : public ::testing::TestWithParam<const char*> {};
 TEST_P(TerminalVelocitySweep, TwoWayRiseWithinTenPercentOfClift) {
   // Issue 4 target, contaminated water, r = 0.3 dx, the listed diameters and unlisted ones
   // (1.5, 4, 8 mm). Measured with the self-induced velocity correction and the Grace shape
-  // branch: -4.3 / -0.4 / +0.7 / +0.3 / +0.4 / +0.3 / +0.2 / -0.0 / -0.7 % (docs/validation.md).
+  // branch: -4.3 / -0.4 / +0.7 / +0.3 / +0.4 / +0.3 / +0.2 / -0.0 / -0.7 % (docs/validation-cases.md).
   const nlohmann::json j = run_terminal_velocity(ValidateOptions{{{"diameter-mm", GetParam()}}});
   EXPECT_LE(std::fabs(double(j["rel_error"])), 0.10) << j.dump();
   // And the lab rise equals the drag law's own balance (self-induced velocity removed): 2 %.

@@ -8,9 +8,16 @@ if(NOT BUBBLES_ENABLE_EMBREE)
   message(FATAL_ERROR "BUBBLES_ENABLE_EMBREE=OFF is not supported yet: `bubbles render`, `run` and `lookdev` need "
                       "the Embree renderer (Debian: libembree-dev libopenexr-dev libstb-dev)")
 endif()
-add_library(bubbles_cli STATIC run_command.cpp render_command.cpp validate_command.cpp bench_command.cpp
+# The plan, runner and writers of `validate --all` (the report); no solver dependencies, so
+# its unit test builds alone (the cases are handed in as a function).
+add_library(bubbles_validation_report STATIC validation_report.cpp)
+target_include_directories(bubbles_validation_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bubbles_validation_report PUBLIC bubbles_core nlohmann_json::nlohmann_json
+                      PRIVATE bubbles_io bubbles_warnings)
+
+add_library(bubbles_cli STATIC run_command.cpp render_command.cpp run_record.cpp run_summary.cpp validate_command.cpp bench_command.cpp
             info_command.cpp preview_command.cpp)
-target_link_libraries(bubbles_cli PUBLIC bubbles_cli_args bubbles_sim nlohmann_json::nlohmann_json
+target_link_libraries(bubbles_cli PUBLIC bubbles_cli_args bubbles_validation_report bubbles_sim nlohmann_json::nlohmann_json
                       bubbles_render_scene bubbles_render_geometry bubbles_render_integrator bubbles_render_image
                       bubbles_render_lookdev bubbles_render_validation bubbles_render_bench
                       PRIVATE bubbles_warnings)

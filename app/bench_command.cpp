@@ -227,18 +227,36 @@ std::string kernel_bench_text(const nlohmann::json& r) {
 
 // ---- bench step -----------------------------------------------------------------------
 
+#include <array>
+#include <map>
 #include "sim/scene/scene_loader.h"
+#include "sim/scene/scene_sections.h"
 #include "sim/solver/simulation.h"
 #include "sim/sph/bubble_system.h"
 
 namespace bubbles {
 
 nlohmann::json run_step_benchmark(const std::string& scene_path, const std::string& device, int64_t bubbles,
-                                  int steps) {
+                                  int steps, int cells) {
   if (device != "cpu" && device != "vulkan")
     throw InputError("", 0, "--device", "unknown device '" + device + "'", "cpu|vulkan");
   const Backend backend = resolve_backend(device);
   Scene scene = load_scene_file(scene_path);
+  if (cells > 0) {
+    // The same box at another resolution: the y and z extents must stay whole cells.
+    DomainDesc& d = scene.domain;
+    const std::array<double, 3> extent{double(d.max.x - d.min.x), double(d.max.y - d.min.y),
+                                       double(d.max.z - d.min.z)};
+    const Vec3i res = derive_resolution(extent, cells, d.slab());
+    const double new_dx = extent[0] / double(cells);
+    for (int a = 1; a < (d.slab() ? 2 : 3); ++a)
+      if (std::fabs(extent[size_t(a)] / new_dx - std::round(extent[size_t(a)] / new_dx)) > 1e-3)
+        throw InputError("", 0, "--cells", "the domain's y and z extents are not whole cells of dx = extent.x / " +
+                                               std::to_string(cells),
+                         "a cell count that divides the domain into cubes (e.g. a divisor of the scene's own)");
+    d.res = res;
+    d.dx = float(new_dx);
+  }
   const float dx = scene.domain.dx;
   if (bubbles > 0) {
     // All of them in the first step: an emitter whose window is the first microsecond
@@ -265,11 +283,17 @@ nlohmann::json run_step_benchmark(const std::string& scene_path, const std::stri
   sim.step(sim.stable_dt());  // emits the bubbles
   const double first_s = first.seconds();
   std::vector<double> t;
+  std::map<std::string, std::vector<double>> phase_steps;  // phase -> seconds per timed step
   for (int k = 0; k < steps; ++k) {
     const double dt = sim.stable_dt();
+    const PhaseTimes before = sim.phase_seconds();
     Stopwatch w;
     sim.step(dt);
     t.push_back(w.seconds());
+    for (const auto& [name, sec] : sim.phase_seconds()) {
+      const auto it = before.find(name);
+      phase_steps[name].push_back(sec - (it == before.end() ? 0.0 : it->second));
+    }
   }
   const Simulation::DeviceUsage usage = sim.take_device_usage();  // the timed steps' traffic
   sim.sync_to_host();
@@ -288,6 +312,13 @@ nlohmann::json run_step_benchmark(const std::string& scene_path, const std::stri
   j["first_step_seconds"] = first_s;
   j["step_seconds"] = t;
   j["median_step_seconds"] = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+  j["dx"] = scene.domain.dx;
+  nlohmann::json phase_median = nlohmann::json::object();
+  for (auto& [name, v] : phase_steps) {
+    std::sort(v.begin(), v.end());
+    phase_median[name] = v[v.size() / 2];
+  }
+  j["median_phase_seconds"] = phase_median;
   j["device_phases"] = usage.phases;
   j["transfer_bytes_per_step"] = usage.transfer_bytes / double(std::max(1, steps));
   return j;

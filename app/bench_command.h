@@ -57,8 +57,11 @@ namespace bubbles {
 /// ("cpu" or "vulkan"), with `bubbles` bubbles emitted in the first step (uniform in the
 /// lower half of the domain, the scene's radii), then `steps` timed steps. Issue 6's GPU
 /// goal is this on scenes/rising_bubbles.toml (128 x 256 x 128) with 100 000 bubbles.
+/// `cells` > 0 replaces the scene's domain.cells (cells along x; the same box, dx =
+/// extent.x / cells), so one scene measures how the step grows with the grid. The JSON
+/// has each timed step's seconds and their median, and the median seconds per phase.
 nlohmann::json run_step_benchmark(const std::string& scene_path, const std::string& device, int64_t bubbles,
-                                  int steps);
+                                  int steps, int cells = 0);
 
 /// The step benchmark's JSON as "key: value" lines.
 std::string step_bench_text(const nlohmann::json& result);

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <nlohmann/json.hpp>
+#include "app/run_summary.h"
 #include "sim/io/vdb_cache.h"
 
 namespace bubbles {
@@ -147,6 +149,13 @@ void print_text(const std::string& path, const CacheFileInfo& info) {
 }  // namespace
 
 void run_info(const InfoCommandOptions& o) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(o.path, ec)) {
+    const RunSummary s = summarise_run(o.path);
+    if (o.json) std::cout << run_summary_json(s, o.per_frame).dump(2) << "\n";
+    else std::cout << run_summary_text(s, o.per_frame);
+    return;
+  }
   const CacheFileInfo info = read_cache_file_info(o.path);
   if (o.json) std::cout << to_json(o.path, info).dump(2) << "\n";
   else print_text(o.path, info);

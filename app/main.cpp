@@ -114,18 +114,27 @@ int cli_main(int argc, char** argv) {
   preview->add_flag("--no-mp4", preview_no_mp4, "do not encode preview.mp4");
   preview->add_flag("-q,--quiet", preview_opts.quiet, "no progress output");
   InfoCommandOptions info_opts;
-  CLI::App* info = app.add_subcommand("info", "print what a cache file holds (grids, bubbles, metadata)");
-  info->add_option("CACHE", info_opts.path, "a cache file, DIR/cache/NNNN.vdb")->required();
+  CLI::App* info = app.add_subcommand("info", "print what a cache file holds (grids, bubbles, metadata), or a run "
+                                              "folder's frames, steps and simulation/render seconds");
+  info->add_option("PATH", info_opts.path, "a cache file (DIR/cache/NNNN.vdb) or a run folder (DIR)")->required();
   info->add_flag("--json", info_opts.json, "print exactly one JSON object on stdout");
+  info->add_flag("--per-frame", info_opts.per_frame, "run folder: one line per frame");
 
   // validate
-  CLI::App* validate = app.add_subcommand("validate", "run one named accuracy case and print its metrics");
+  CLI::App* validate = app.add_subcommand("validate", "run one named accuracy case and print its metrics, or with --all "
+                                                       "the whole validation plan and its report");
   std::string case_name;
   bool list_cases = false, validate_json = false;
   std::map<std::string, std::string> validate_values;
   validate->add_option("CASE", case_name, "case name (see --list)");
   validate->add_flag("--list", list_cases, "list the cases and their options");
   validate->add_flag("--json", validate_json, "print exactly one JSON object on stdout");
+  bool validate_all = false, validate_quick = false;
+  std::string report_dir;
+  validate->add_flag("--all", validate_all, "run the whole validation plan (every case, several settings each)");
+  validate->add_flag("--quick", validate_quick, "with --all: the quick plan (minutes) instead of the full one");
+  CLI::Option* report_opt = validate->add_option(
+      "--report", report_dir, "with --all: write DIR/validation.md, DIR/validation/<case>.png and results.json");
   const std::vector<std::string> option_names = validate_option_names();
   std::map<std::string, CLI::Option*> validate_opts;
   std::map<std::string, std::string> validate_raw;
@@ -183,7 +192,7 @@ int cli_main(int argc, char** argv) {
                                                        "bubbles, on the CPU path or the Vulkan device");
   std::string step_scene, step_device = "vulkan";
   int64_t step_bubbles = 100000;
-  int step_steps = 3;
+  int step_steps = 3, step_cells = 0;
   bench_step->add_option("--scene", step_scene, "scene file (default: scenes/rising_bubbles.toml, 128x256x128)");
   bench_step->add_option("--device", step_device, "cpu or vulkan")->capture_default_str();
   bench_step->add_option("--bubbles", step_bubbles, "bubbles emitted in the first step")
@@ -192,6 +201,8 @@ int cli_main(int argc, char** argv) {
   bench_step->add_option("--steps", step_steps, "timed steps after the first")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  bench_step->add_option("--cells", step_cells, "cells along x instead of the scene's domain.cells (same box)")
+      ->check(CLI::Range(1, 4096));
   bench_step->add_flag("--json", bench_json, "print exactly one JSON object on stdout");
   CLI::App* bench_kernels = bench->add_subcommand("kernels", "per-kernel time and bandwidth of the Vulkan kernel "
                                                              "families, on the CPU path or the device");
@@ -252,6 +263,32 @@ int cli_main(int argc, char** argv) {
     return kExitOk;
   }
   if (validate->parsed()) {
+    if (!validate_all && (validate_quick || report_opt->count() > 0))
+      throw InputError("", 0, validate_quick ? "--quick" : "--report", "is an option of --all only",
+                       "bubbles validate --all [--quick] [--report DIR] [--json]");
+    if (validate_all) {
+      if (!case_name.empty())
+        throw InputError("", 0, "CASE", "--all runs the whole plan: give no case name with it ('" + case_name + "')",
+                         "bubbles validate --all [--quick] [--report DIR] [--json]");
+      if (list_cases) throw InputError("", 0, "--list", "cannot be combined with --all", "one of --list, --all, CASE");
+      for (const auto& [name, opt] : validate_opts)
+        if (opt->count() > 0)
+          throw InputError("", 0, "--" + name, "case options cannot be given with --all (the plan sets them)",
+                           "--quick, --report DIR, --json");
+      if (report_opt->count() > 0 && report_dir.empty())
+        throw InputError("", 0, "--report", "needs a folder", "a writable folder path");
+      ValidateAllOptions all;
+      all.quick = validate_quick;
+      all.report_dir = report_dir;
+      all.json = validate_json;
+      all.command = "bubbles";
+      for (int i = 1; i < argc; ++i) all.command += std::string(" ") + argv[i];
+      all.version = BUBBLES_VERSION;
+#ifdef BUBBLES_SOURCE_DIR
+      all.source_dir = BUBBLES_SOURCE_DIR;
+#endif
+      return run_validate_all(all);
+    }
     if (list_cases) {
       std::fputs(validation_case_list(validate_json).c_str(), stdout);
       return kExitOk;
@@ -284,7 +321,7 @@ int cli_main(int argc, char** argv) {
       if (!std::filesystem::exists(step_scene)) step_scene = std::string(BUBBLES_SOURCE_DIR) + "/" + step_scene;
 #endif
     }
-    const nlohmann::json result = run_step_benchmark(step_scene, step_device, step_bubbles, step_steps);
+    const nlohmann::json result = run_step_benchmark(step_scene, step_device, step_bubbles, step_steps, step_cells);
     if (bench_json) std::cout << result.dump(2) << "\n";
     else std::cout << step_bench_text(result);
     return kExitOk;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "app/progress.h"
+#include "app/run_record.h"
 #include "render/geometry/embree_csg_scene.h"
 #include "render/image/image.h"
 #include "render/integrator/path_tracer.h"
@@ -25,15 +26,8 @@ namespace {
 
 // The scene a run folder was made from, named by its run.json.
 Scene scene_of_run_dir(const std::string& dir) {
-  const std::string run_json = dir + "/run.json";
-  std::ifstream in(run_json);
-  if (!in) throw InputError(run_json, 0, "", "not a run folder: run.json is missing", "a folder written by `bubbles run`");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw InputError(run_json, 0, "", std::string("unreadable run.json: ") + e.what());
-  }
+  const std::string run_json = run_record_path(dir);
+  const nlohmann::json j = read_run_record(dir, "not a run folder");
   const std::string scene_file = j.value("scene_file", std::string());
   if (scene_file.empty()) throw InputError(run_json, 0, "scene_file", "run.json names no scene file");
   if (scene_file == "<builtin>") return builtin_default_scene();

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include "app/progress.h"
 #include "app/render_command.h"
+#include "app/run_record.h"
 #include "render/scene/frame_builder.h"
 #include "sim/sph/bubble_system.h"
 #include "sim/backend/backend.h"
@@ -83,16 +84,13 @@ struct ResumePoint {
 
 // Checks that DIR belongs to `scene` and loads its latest checkpoint into sim.
 ResumePoint resume_from(const std::string& dir, const Scene& scene, const std::string& version, Simulation& sim) {
-  const std::string run_json = dir + "/run.json";
-  std::ifstream in(run_json);
-  if (!in) throw InputError(run_json, 0, "", "nothing to resume: run.json is missing", "a folder written by `bubbles run`");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("scene_hash"))
-    throw InputError(run_json, 0, "scene_hash", "run.json is not readable", "a folder written by `bubbles run`");
-  if (j["scene_hash"] != scene.hash)
+  const std::string run_json = run_record_path(dir);
+  const nlohmann::json j = read_run_record(dir, "nothing to resume");
+  const std::string hash = j.value("scene_hash", std::string());
+  if (hash.empty()) throw InputError(run_json, 0, "scene_hash", "run.json records no scene hash", "a folder written by `bubbles run`");
+  if (hash != scene.hash)
     throw InputError(run_json, 0, "scene_hash",
-                     "the run folder was written by another scene (" + j["scene_hash"].get<std::string>() +
-                         ", this scene is " + scene.hash + ")",
+                     "the run folder was written by another scene (" + hash + ", this scene is " + scene.hash + ")",
                      "the scene file the folder was made with, or a new -o folder");
   const auto found = checkpoints_in(dir + "/checkpoint");
   if (found.empty()) return {};
@@ -172,14 +170,7 @@ void run_simulation(const RunOptions& o) {
     std::printf("note: checkpoints are written on the CPU backend only; this run writes none\n");
   // The scene's text beside the frames, so `render`/`preview DIR` work where only the run
   // folder is visible (docs/farm.md).
-  {
-    std::string text = builtin_default_scene_text();
-    if (!o.scene_path.empty()) {
-      std::ifstream in(o.scene_path, std::ios::binary);
-      text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    write_file_atomic(dir + "/scene.toml", text);
-  }
+  write_file_atomic(dir + "/scene.toml", scene.source_text);
   StatsLog stats = resumed.frame > 0 ? StatsLog(dir, resumed.frame) : StatsLog(dir);
 
   RunRecord rec;

@@ -1,8 +1,12 @@
 #include "app/validate_command.h"
 
 #include <algorithm>
+#include <chrono>
+#include <iostream>
 #include <sstream>
+#include "app/validation_report.h"
 #include "sim/core/error.h"
+#include "sim/io/atomic_file.h"
 #include "render/validation/render_cases.h"
 #include "sim/validation/validation.h"
 
@@ -62,6 +66,32 @@ nlohmann::json run_validation_case(const std::string& name, const std::map<std::
     opts.values[key] = value;
   }
   return c->run(opts);
+}
+
+bool validation_case_exists(const std::string& name) { return find_case(name) != nullptr; }
+
+int run_validate_all(const ValidateAllOptions& options) {
+  ValidationResults results;
+  results.plan = validation_plan();
+  results.info = machine_report_info();
+  results.info.command = options.command;
+  results.info.quick = options.quick;
+  results.info.version = options.version;
+  if (!options.source_dir.empty()) results.info.commit = source_commit(options.source_dir);
+  // A folder that cannot be written fails now, not after minutes of runs.
+  if (!options.report_dir.empty()) make_directories(options.report_dir + "/validation");
+  const auto start = std::chrono::steady_clock::now();
+  results.runs = run_validation_plan(results.plan, options.quick, &run_validation_case, &validation_case_exists, std::cerr);
+  results.info.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!options.report_dir.empty()) write_validation_report(results, options.report_dir);
+  if (options.json) std::cout << validation_results_json(results).dump(2) << "\n";
+  else std::cout << validation_summary_table(results);
+  std::cout << std::flush;
+  const std::vector<std::string> failures = validation_failures(results);
+  for (const std::string& f : failures) std::cerr << "bubbles: validation: " << f << "\n";
+  if (!options.report_dir.empty())
+    std::cerr << "wrote " << options.report_dir << "/validation.md and " << options.report_dir << "/validation/\n";
+  return failures.empty() ? 0 : 1;
 }
 
 std::string validation_case_list(bool json) {

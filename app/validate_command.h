@@ -1,5 +1,6 @@
 #pragma once
-/// `bubbles validate CASE [options] [--json]` and `bubbles validate --list`.
+/// `bubbles validate CASE [options] [--json]`, `bubbles validate --list` and
+/// `bubbles validate --all [--quick] [--report DIR] [--json]` (app/validation_report.h).
 #include <map>
 #include <string>
 #include <vector>
@@ -19,6 +20,25 @@ nlohmann::json run_validation_case(const std::string& name, const std::map<std::
 /// The registered cases as text ("name  summary  [--opt ...]" per line), or as a JSON
 /// array of {name, summary, options} when `json`.
 std::string validation_case_list(bool json);
+
+/// Whether a case called `name` is registered (sim/'s or the renderer's).
+bool validation_case_exists(const std::string& name);
+
+/// What `validate --all` was asked for.
+struct ValidateAllOptions {
+  bool quick = false;        ///< the quick plan (minutes) instead of the full one
+  std::string report_dir;    ///< write DIR/validation.md, DIR/validation/ when not empty
+  bool json = false;         ///< stdout: one JSON object of all results instead of the summary table
+  std::string command;       ///< the command line, for the report's header
+  std::string version;       ///< bubbles version
+  std::string source_dir;    ///< source tree whose .git names the commit ("" when unknown)
+};
+
+/// Runs the plan of `validate --all` (progress on stderr), writes the report when asked,
+/// prints the summary table (or the JSON) on stdout and each failure on stderr. Returns
+/// the exit code: 0 when every run finished and every gate held, else 1. Throws
+/// WriteError when the report folder cannot be written (checked before any run).
+int run_validate_all(const ValidateAllOptions& options);
 
 /// A JSON object as human-readable "key: value" lines (nested values as compact JSON).
 std::string key_value_lines(const nlohmann::json& object);

@@ -21,3 +21,14 @@ bubbles_test(app_resume_test LABELS unit SOURCES resume_test.cpp DEPS bubbles_io
 target_compile_definitions(app_resume_test PRIVATE BUBBLES_EXE="$<TARGET_FILE:bubbles>")
 target_include_directories(app_resume_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
 add_dependencies(app_resume_test bubbles)
+
+# `validate --all`: orders, markdown/gnuplot writers on fake results, the runner with a fake
+# case runner, the plan against `validate --list`, flag errors (runs the binary; never the plan).
+bubbles_test(app_validation_report_test LABELS unit SOURCES validation_report_test.cpp
+             DEPS bubbles_validation_report nlohmann_json::nlohmann_json)
+target_compile_definitions(app_validation_report_test PRIVATE BUBBLES_EXE="$<TARGET_FILE:bubbles>")
+target_include_directories(app_validation_report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+add_dependencies(app_validation_report_test bubbles)
+
+# `bubbles info DIR`: the run summary from hand-written run.json and stats.jsonl records.
+bubbles_test(app_run_summary_test LABELS unit SOURCES run_summary_test.cpp DEPS bubbles_cli)

@@ -127,7 +127,7 @@ TEST(DamBreak, SurgeFrontFollowsMartinMoyce) {
   // inviscid and converges to ~6.8 % (96 and 192 cells give 6.8 % and 7.0 %: the early
   // acceleration, T = 0.41..1.43, is faster than the experiment's, whose gate opens over
   // time), so the bound here is what it reaches at 48 cells (6.2 %) plus margin, to
-  // catch regressions; docs/validation.md reports the target as not met.
+  // catch regressions; docs/validation-cases.md reports the target as not met.
   ValidateOptions o;
   o.values["res"] = "48";
   const nlohmann::json r = run_dambreak(o);

@@ -30,7 +30,7 @@ TEST(TwoPhase, StillColumnStaysAtRestAtRatio1000) {
 
 TEST(TwoPhase, HysingCase1AtCoarseResolutionIsNearTP2D) {
   // Hysing et al. 2009 case 1 at h = 1/20 (10 cells across the bubble's radius... 5
-  // cells) to t = 3. The errors shrink with h (docs/validation.md: 3.6/1.5/0.8 % for v_max
+  // cells) to t = 3. The errors shrink with h (docs/validation-cases.md: 3.6/1.5/0.8 % for v_max
   // at N = 20/40/80); at N = 20 we hold v_max within 5 %, c_min within 1.5 % and the
   // final centroid within 2 % of TP2D (0.2417, 0.9013, 1.0813), and the rise velocity
   // peak where TP2D has it (t ~ 0.92 +- 0.1).

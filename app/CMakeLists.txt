@@ -1,6 +1,6 @@
 # The `bubbles` command. Thin: CLI11 parsing here, all work in sim/ and render/.
 # bubbles_cli_args has no sim/ dependencies beyond core, so its unit tests build alone.
-add_library(bubbles_cli_args STATIC cli_args.cpp progress.cpp)
+add_library(bubbles_cli_args STATIC cli_args.cpp progress.cpp shell.cpp)
 target_include_directories(bubbles_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bubbles_cli_args PUBLIC bubbles_core PRIVATE bubbles_warnings)
 
@@ -12,7 +12,7 @@ endif()
 # its unit test builds alone (the cases are handed in as a function).
 add_library(bubbles_validation_report STATIC validation_report.cpp)
 target_include_directories(bubbles_validation_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bubbles_validation_report PUBLIC bubbles_core nlohmann_json::nlohmann_json
+target_link_libraries(bubbles_validation_report PUBLIC bubbles_core bubbles_cli_args nlohmann_json::nlohmann_json
                       PRIVATE bubbles_io bubbles_warnings)
 
 add_library(bubbles_cli STATIC run_command.cpp render_command.cpp run_record.cpp run_summary.cpp validate_command.cpp bench_command.cpp

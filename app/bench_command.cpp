@@ -250,7 +250,7 @@ nlohmann::json run_step_benchmark(const std::string& scene_path, const std::stri
     const Vec3i res = derive_resolution(extent, cells, d.slab());
     const double new_dx = extent[0] / double(cells);
     for (int a = 1; a < (d.slab() ? 2 : 3); ++a)
-      if (std::fabs(extent[size_t(a)] / new_dx - std::round(extent[size_t(a)] / new_dx)) > 1e-3)
+      if (!whole_cells(extent[size_t(a)], new_dx))
         throw InputError("", 0, "--cells", "the domain's y and z extents are not whole cells of dx = extent.x / " +
                                                std::to_string(cells),
                          "a cell count that divides the domain into cubes (e.g. a divisor of the scene's own)");

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include "app/render_command.h"
+#include "app/shell.h"
 #include "render/image/image.h"
 #include "render/preview/headless_gl.h"
 #include "render/preview/preview_renderer.h"
@@ -36,27 +37,6 @@ void run_preview(const PreviewCommandOptions& o) {
 namespace fs = std::filesystem;
 
 namespace {
-
-// True when an executable `name` is on PATH.
-bool on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::string dirs = path;
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const std::string dir = end > start ? dirs.substr(start, end - start) : ".";
-    if (::access((dir + "/" + name).c_str(), X_OK) == 0) return true;
-    start = end + 1;
-  }
-  return false;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 // Encodes DIR/NNNN.png, `count` frames from `first`, into DIR/preview.mp4 (temporary name,
 // then renamed). Throws WriteError when ffmpeg fails.
@@ -147,7 +127,7 @@ void run_preview(const PreviewCommandOptions& o) {
     write_file_atomic(o.out_dir + "/preview.json", record.dump(2) + "\n");
   }
   bool encoded = false;
-  if (o.mp4 && on_path("ffmpeg")) {
+  if (o.mp4 && executable_on_path("ffmpeg")) {
     encode_mp4(o.out_dir, frames.front(), frames.size(), src.scene.output.fps);
     encoded = true;
   }

@@ -1,11 +1,11 @@
 #include "app/validate_command.h"
 
 #include <algorithm>
-#include <chrono>
 #include <iostream>
 #include <sstream>
 #include "app/validation_report.h"
 #include "sim/core/error.h"
+#include "sim/core/timer.h"
 #include "sim/io/atomic_file.h"
 #include "render/validation/render_cases.h"
 #include "sim/validation/validation.h"
@@ -80,9 +80,9 @@ int run_validate_all(const ValidateAllOptions& options) {
   if (!options.source_dir.empty()) results.info.commit = source_commit(options.source_dir);
   // A folder that cannot be written fails now, not after minutes of runs.
   if (!options.report_dir.empty()) make_directories(options.report_dir + "/validation");
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   results.runs = run_validation_plan(results.plan, options.quick, &run_validation_case, &validation_case_exists, std::cerr);
-  results.info.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results.info.total_seconds = watch.seconds();
   if (!options.report_dir.empty()) write_validation_report(results, options.report_dir);
   if (options.json) std::cout << validation_results_json(results).dump(2) << "\n";
   else std::cout << validation_summary_table(results);

@@ -3,7 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +14,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include "app/shell.h"
 #include "sim/core/error.h"
+#include "sim/core/timer.h"
 #include "sim/io/atomic_file.h"
 
 namespace bubbles {
@@ -539,7 +540,7 @@ std::vector<RunRecord> run_validation_plan(const std::vector<PlanEntry>& plan, b
       const std::string flags = case_flags(options);
       progress << "[" << n << "/" << total << "] " << e.case_name << (flags.empty() ? "" : " ") << flags << " … "
                << std::flush;
-      const auto start = std::chrono::steady_clock::now();
+      const Stopwatch watch;
       if (!exists(e.case_name)) {
         r.status = RunStatus::Skipped;
         r.note = "case '" + e.case_name + "' is not registered in this build";
@@ -565,7 +566,7 @@ std::vector<RunRecord> run_validation_plan(const std::vector<PlanEntry>& plan, b
           r.note = ex.what();
         }
       }
-      r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.wall_seconds = watch.seconds();
       if (r.status == RunStatus::Ok) progress << format_seconds(run_seconds(r)) << "\n";
       else if (r.status == RunStatus::Skipped) progress << "skipped: " << r.note << "\n";
       else progress << "FAILED after " << format_seconds(r.wall_seconds) << ": " << r.note << "\n";
@@ -1059,17 +1060,7 @@ std::string gnuplot_script(const PlanEntry& entry, const std::vector<const RunRe
   return s.str();
 }
 
-bool gnuplot_on_path() {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream dirs(path);
-  for (std::string d; std::getline(dirs, d, ':');) {
-    if (d.empty()) continue;
-    const std::string exe = d + "/gnuplot";
-    if (::access(exe.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(exe)) return true;
-  }
-  return false;
-}
+bool gnuplot_on_path() { return executable_on_path("gnuplot"); }
 
 namespace {
 
@@ -1112,8 +1103,7 @@ std::string render_plot_png(const PlanEntry& entry, const std::vector<const RunR
                               png = dir.path() / "plot.png", log = dir.path() / "gnuplot.log";
   write_plain(data, gnuplot_data(entry, runs, nullptr));
   write_plain(script, gnuplot_script(entry, runs, data.string(), png.string()));
-  // The folder's name is ours (mkdtemp: letters and digits), so plain quoting is safe.
-  const std::string cmd = "gnuplot '" + script.string() + "' >'" + log.string() + "' 2>&1";
+  const std::string cmd = "gnuplot " + shell_quote(script.string()) + " >" + shell_quote(log.string()) + " 2>&1";
   const int status = std::system(cmd.c_str());
   if (status != 0 || !std::filesystem::exists(png) || std::filesystem::file_size(png) == 0) {
     std::string why = read_file(log);

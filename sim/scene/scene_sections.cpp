@@ -151,6 +151,11 @@ Vec3i derive_resolution(const std::array<double, 3>& extent, int64_t cells, bool
   return Vec3i(int(cells), axis_cells(extent[1]), slab ? 1 : axis_cells(extent[2]));
 }
 
+bool whole_cells(double length, double dx) {
+  const double n = length / dx;
+  return std::fabs(n - std::round(n)) <= kWholeCellTolerance;
+}
+
 void apply_scene_section(const CheckedTable& t, Scene& scene) {
   if (t.present("name")) scene.name = t.text("name");
   scene.seed = uint64_t(t.integer("seed"));
@@ -175,7 +180,7 @@ void apply_domain_section(const CheckedTable& t, Scene& scene) {
     if (std::round(n) < 1.0)
       t.fail("max", what + " is less than one cell (dx = " + num(dx) + " m)",
              "max." + ax + " >= " + num(lo[a] + dx, tol) + " (at least one cell of dx from min." + ax + ")");
-    if (std::fabs(n - std::round(n)) > kWholeCellTolerance) {
+    if (!whole_cells(extent[a], dx)) {
       const double below = std::floor(n), above = std::ceil(n);
       std::string use = "max." + ax + " = ";
       if (below >= 1.0) use += num(lo[a] + below * dx, tol) + " or ";

@@ -69,4 +69,8 @@ void auto_frame_camera(CameraSettings& camera, const Vec3f& lo, const Vec3f& hi,
 /// No integrality check: the loader does that with a message.
 Vec3i derive_resolution(const std::array<double, 3>& extent, int64_t cells, bool slab);
 
+/// True when `length` (m) is a whole number of cells of `dx` (m), within the tolerance the
+/// loader's [domain] check uses (1e-3 cells).
+bool whole_cells(double length, double dx);
+
 }  // namespace bubbles

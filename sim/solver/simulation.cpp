@@ -32,9 +32,7 @@ namespace {
 constexpr int kBandCells = Simulation::kBandCells;
 /// Steps between PLS reseedings (Enright et al. 2002 reseed "periodically"; 20 is theirs).
 constexpr int kReseedEvery = 20;
-/// Speed (m/s) above which a run is declared exploded; nothing in a water scene at
-/// human scale moves at 1 km/s.
-constexpr double kExplodedSpeed = 1000.0;
+constexpr double kExplodedSpeed = Simulation::kExplodedSpeed;
 
 /// Escaped air particles -> bubble seeds with the same air volume, one per grid cell: the
 /// particles of a cell (PLS seeds up to 16 per sign per cell, radii 0.1-0.5 dx) merge

@@ -171,6 +171,9 @@ class Simulation {
   /// Narrow band half-width (cells) kept by reinitialisation: the PLS band is 3 cells,
   /// MacCormack's stencil needs one more, and extrapolated velocities reach 4.
   static constexpr int kBandCells = 5;
+  /// Speed (m/s) above which a run is declared exploded (advance_frame throws
+  /// NumericalError); nothing in a water scene at human scale moves at 1 km/s.
+  static constexpr double kExplodedSpeed = 1000.0;
 
  private:
   friend class DeviceStepper;

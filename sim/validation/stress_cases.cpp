@@ -27,9 +27,9 @@ namespace bubbles {
 namespace {
 
 constexpr float kDx = 0.01f;  // m: every case uses 1 cm cells
-/// Max |u| (m/s) beyond which a run counts as exploded: the limit at which
-/// Simulation::advance_frame stops `bubbles run` with a NumericalError (simulation.cpp).
-constexpr double kExplodedSpeed = 1000.0;
+/// Max |u| (m/s) beyond which a run counts as exploded: where Simulation::advance_frame
+/// stops `bubbles run` with a NumericalError.
+constexpr double kExplodedSpeed = Simulation::kExplodedSpeed;
 
 /// A 3D tank of nx x ny x nz cells of kDx, closed walls, open top, water from the floor
 /// up to `depth` (m), gravity -9.81 m/s^2 along y, SPH bubbles on (physical preset,

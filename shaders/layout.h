@@ -113,5 +113,6 @@ BUBBLES_GPU_ASSERT_OFFSET(GpuLayoutProbe, f, 40)
 #include "layout/levelset.h"
 #include "layout/sph.h"
 #include "layout/sph_bubble.h"
+#include "layout/viscosity.h"
 
 #endif

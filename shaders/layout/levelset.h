@@ -70,6 +70,35 @@ BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, n, 32)
 BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, dt, 60)
 BUBBLES_GPU_ASSERT_OFFSET(GpuPlsParams, flag, 80)
 
+/// Reseeding (ParticleLevelSet::reseed) on the device: n threads (particles, buckets or
+/// candidate slots, as the kernel says); cells = nx ny nz; ppc particles per cell and sign;
+/// iterations = attraction tries; kept = particles kept (offset of the new ones);
+/// total = candidate slots; seed_lo/hi = the 64-bit Pcg32 seed mix64(seed ^
+/// mix64(generation)) (pls_rng_seed); far = band + half a cell diagonal (m), half_diag (m),
+/// b_min, b_max = the attraction goal's range (m), r_min, r_max (m).
+struct GpuPlsReseedParams {
+  GpuGrid grid;
+  uint n;
+  uint cells;
+  int active_x, active_y, active_z;
+  int ppc;
+  int iterations;
+  uint kept;
+  uint total;
+  uint seed_lo, seed_hi;
+  float far;
+  float half_diag;
+  float b_min, b_max;
+  float r_min, r_max;
+  uint pad0, pad1, pad2;
+};
+#define BUBBLES_GPU_PLS_RESEED_PARAMS_BYTES 112
+BUBBLES_GPU_ASSERT_SIZE(GpuPlsReseedParams, BUBBLES_GPU_PLS_RESEED_PARAMS_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsReseedParams, n, 32)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsReseedParams, seed_lo, 68)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsReseedParams, far, 76)
+BUBBLES_GPU_ASSERT_OFFSET(GpuPlsReseedParams, r_max, 96)
+
 /// One escaped particle as take_escaped returns it: world position (m), radius (m),
 /// sign (+-1).
 struct GpuEscapedParticle {

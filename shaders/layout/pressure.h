@@ -72,16 +72,22 @@ struct GpuCgOp {
 #define BUBBLES_GPU_CG_OP_BYTES 32
 BUBBLES_GPU_ASSERT_SIZE(GpuCgOp, BUBBLES_GPU_CG_OP_BYTES)
 
-/// Classification / assembly / velocity update of the projection.
+/// Classification / assembly / curvature / velocity update of the projection.
 struct GpuProjectionSetup {
   int nx, ny, nz;
   int axis;       ///< face kernels: the axis
   int walls[6];   ///< WallType per wall
   int slab;       ///< res.z == 1
   int has_solid;  ///< the obstacle mask holds a 1 somewhere (else it is not read)
+  /// Surface tension: the double sigma dt / (rho_water dx) (m, kappa in 1/m -> scaled
+  /// pressure in m/s) as its low and high 32 bits (packDouble2x32); both 0 = off.
+  uint sigma_lo, sigma_hi;
+  float dx;       ///< cell width (m), the curvature kernel
+  int pad0;
 };
-#define BUBBLES_GPU_PROJECTION_SETUP_BYTES 48
+#define BUBBLES_GPU_PROJECTION_SETUP_BYTES 64
 BUBBLES_GPU_ASSERT_SIZE(GpuProjectionSetup, BUBBLES_GPU_PROJECTION_SETUP_BYTES)
+BUBBLES_GPU_ASSERT_OFFSET(GpuProjectionSetup, sigma_lo, 48)
 
 /// Coarsest level solve: n fluid cells, dense factor of n x n doubles.
 struct GpuCoarsest {

@@ -27,6 +27,8 @@ inline uint64_t bucket(uint64_t cell, int sign) { return 2 * cell + (sign > 0 ? 
 
 }  // namespace
 
+uint64_t pls_rng_seed(uint64_t seed, uint64_t generation) { return mix64(seed ^ mix64(generation)); }
+
 ParticleLevelSet::ParticleLevelSet(const GridDesc& g, int particles_per_cell, uint64_t seed, PlsParams params)
     : grid_(g), ppc_(particles_per_cell), params_(params) {
   BUBBLES_CHECK_GE(particles_per_cell, 1);
@@ -97,7 +99,7 @@ void ParticleLevelSet::add_particles(const Array3f& phi, const std::vector<uint1
   const float h = grid_.dx;
   const float b_min = params_.r_min_cells * h, b_max = params_.band_cells * h;
   const float r_min = params_.r_min_cells * h, r_max = params_.r_max_cells * h;
-  const uint64_t rng_seed = mix64(s_.seed ^ mix64(s_.generation));
+  const uint64_t rng_seed = pls_rng_seed(s_.seed, s_.generation);
   parallel_for(int64_t(blocks.size()), [&](int64_t m) {
     const Block& blk = blocks[size_t(m)];
     const size_t c = blk.bucket / 2;

@@ -41,6 +41,11 @@ struct PlsParams {
   bool drop_particles_leaving_domain = true;
 };
 
+/// The Pcg32 seed of (re)seeding number `generation` of a set seeded with `seed`: the
+/// SplitMix64 finaliser of seed ^ finaliser(generation). Each (cell, sign) bucket b then
+/// draws from Pcg32(pls_rng_seed(seed, generation), b) (also the device reseed's key).
+uint64_t pls_rng_seed(uint64_t seed, uint64_t generation);
+
 /// Particles of both signs in SoA storage, seeded in the band around phi's zero level.
 /// Every operation is deterministic for a given seed, independent of the thread count:
 /// new particles draw from a Pcg32 keyed by (seed, generation, cell, sign), and

@@ -12,6 +12,7 @@
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/vulkan_context.h"
 #ifdef BUBBLES_VK_GRID
+#include "sim/vulkan/grid/device_viscosity.h"
 #include "sim/vulkan/grid/grid_kernels.h"
 #endif
 #ifdef BUBBLES_VK_PRESSURE
@@ -53,6 +54,9 @@ struct DeviceStepper::Impl {
   gpu::Buffer counts;   // small integer results read back: 4 uint32
 #ifdef BUBBLES_VK_GRID
   std::unique_ptr<gpu::GridKernels> grid_kernels;
+  std::unique_ptr<gpu::DeviceViscositySolver> viscosity;  // only when the scene has viscosity
+  gpu::DeviceField cell_mu;                               // its cell viscosities (Pa s)
+  gpu::DeviceMac face_rho;                                // and face densities (kg/m^3)
 #endif
 #ifdef BUBBLES_VK_PRESSURE
   std::unique_ptr<gpu::DeviceProjection> projection;
@@ -186,6 +190,11 @@ DeviceStepper::DeviceStepper(Simulation& sim) : impl_(std::make_unique<Impl>()) 
   m.counts = gpu::Buffer(c, 4 * sizeof(uint32_t));
 #ifdef BUBBLES_VK_GRID
   m.grid_kernels = std::make_unique<gpu::GridKernels>(c, m.grid);
+  if (sim.viscosity_) {
+    m.viscosity = std::make_unique<gpu::DeviceViscositySolver>(c, m.grid);
+    m.cell_mu = gpu::DeviceField(c, m.grid.res);
+    m.face_rho = gpu::DeviceMac(c, m.grid);
+  }
 #endif
 #ifdef BUBBLES_VK_PRESSURE
   m.projection = std::make_unique<gpu::DeviceProjection>(c, m.grid);
@@ -335,14 +344,26 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
   }
   if (sim.viscosity_) {
     ScopedPhase p(phases, "viscosity");
-    m.on_host(sim, kVel | kPhi, kVel, [&] { sim.phase_viscosity(dt, st); });
+#ifdef BUBBLES_VK_GRID
+    if (m.viscosity) {
+      const PhaseProperties pm = sim.viscosity_properties();
+      ViscosityResult r;
+      m.on_device(sim, "viscosity", kVel | kPhi, kVel, [&](gpu::Stream& s) {
+        m.viscosity->face_densities(s, m.phi, pm, m.face_rho);
+        m.viscosity->cell_viscosity(s, m.phi, pm.liquid_viscosity, pm.gas_viscosity, m.cell_mu);
+        r = m.viscosity->solve(s, m.solids, m.cell_mu, m.face_rho, dt, m.vel);  // the CPU's default settings
+      });
+      Simulation::finish_viscosity(r, st);
+    } else
+#endif
+      m.on_host(sim, kVel | kPhi, kVel, [&] { sim.phase_viscosity(dt, st); });
   }
   [[maybe_unused]] bool projected_on_device = false;
   {
     ScopedPhase p(phases, "project");
     [[maybe_unused]] const ProjectionSettings ps = sim.projection_settings();
 #ifdef BUBBLES_VK_PRESSURE
-    if (ps.surface_tension == 0.0f) {
+    if (true) {  // every projection, surface tension included, runs on the device
       ProjectionResult r;
       m.on_device(sim, "project", kVel | kPhi, kVel | kFaceValid, [&](gpu::Stream& s) {
         r = m.projection->project(s, m.solids, m.phi, dt, m.vel, ps);
@@ -418,8 +439,19 @@ void DeviceStepper::step(Simulation& sim, float dt, StepStats& st) {
       }
       if (sim.pls_) {
         m.on_device(sim, "reinit", kPhi | kPls, kPls, [&](gpu::Stream& s) { m.pls->adjust_radii(s, m.phi); });
-        // Reseeding draws random numbers in the CPU's order: on the host, every 20 steps.
-        if (sim.reseed_due()) m.on_host(sim, kPhi | kPls, kPls, [&] { sim.phase_reseed(); });
+        // Simulation::phase_reseed on the device (every 20 steps; its random draws are
+        // keyed by cell, so the device draws the CPU's): two-phase first takes the escaped
+        // particles (the air ones become bubbles at the next step), then reseeds.
+        if (sim.reseed_due()) {
+          m.on_device(sim, "reinit", kPhi | kPls, kPls, [&](gpu::Stream& s) {
+            if (sim.two_phase()) {
+              const std::vector<EscapedParticle> gone = m.pls->take_escaped(s, m.phi, 0);
+              m.bytes += double(gone.size()) * sizeof(EscapedParticle);
+              sim.keep_escaped_air(gone);
+            }
+            m.pls->reseed(s, m.phi);
+          });
+        }
       }
     } else
 #endif

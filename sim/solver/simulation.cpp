@@ -329,19 +329,26 @@ void Simulation::phase_forces(float dt, StepStats& st) {
   st.reactions_capped = int(r.capped);
 }
 
-void Simulation::phase_viscosity(float dt, StepStats& st) {
-  // Eq. (1), viscous term, implicit and in stress form (viscosity.h, eq. V1): before the
-  // projection, so the projected field is divergence-free.
+PhaseProperties Simulation::viscosity_properties() const {
   const SolverSettings& sv = scene_.solver;
   const bool tp = two_phase();
-  PhaseProperties m{sv.density, tp ? sv.air_density : sv.density, sv.viscosity, tp ? sv.air_viscosity : 0.0f};
-  compute_face_densities(grid_, phi_, m, face_density_);
-  cell_viscosity(grid_, phi_, m.liquid_viscosity, m.gas_viscosity, cell_mu_);
-  const ViscosityResult r = viscosity_->solve(grid_, solids_, cell_mu_, face_density_, dt, vel_);
+  return {sv.density, tp ? sv.air_density : sv.density, sv.viscosity, tp ? sv.air_viscosity : 0.0f};
+}
+
+void Simulation::finish_viscosity(const ViscosityResult& r, StepStats& st) {
   if (!r.converged)
     throw NumericalError("viscosity solve did not converge (residual " + std::to_string(r.residual) + " after " +
                          std::to_string(r.iterations) + " iterations)");
   st.viscosity_iterations = r.iterations;
+}
+
+void Simulation::phase_viscosity(float dt, StepStats& st) {
+  // Eq. (1), viscous term, implicit and in stress form (viscosity.h, eq. V1): before the
+  // projection, so the projected field is divergence-free.
+  const PhaseProperties m = viscosity_properties();
+  compute_face_densities(grid_, phi_, m, face_density_);
+  cell_viscosity(grid_, phi_, m.liquid_viscosity, m.gas_viscosity, cell_mu_);
+  finish_viscosity(viscosity_->solve(grid_, solids_, cell_mu_, face_density_, dt, vel_), st);
 }
 
 ProjectionSettings Simulation::projection_settings() const {
@@ -417,13 +424,14 @@ void Simulation::phase_reseed() {
   // correction and roughen the interface (docs/design.md). They leave the set here
   // (the bubbles issue turns escaped air into SPH bubbles through the same call).
   // With bubbles on, the air ones among them become bubbles at the next step.
-  if (two_phase()) {
-    std::vector<EscapedParticle> gone = pls_->take_escaped(phi_, 0);
-    if (bubbles_ && scene_.bubbles.escaped_air)
-      for (EscapedParticle& e : gone)
-        if (e.sign > 0) escaped_air_.push_back(e);
-  }
+  if (two_phase()) keep_escaped_air(pls_->take_escaped(phi_, 0));
   pls_->reseed(phi_);
+}
+
+void Simulation::keep_escaped_air(const std::vector<EscapedParticle>& gone) {
+  if (!bubbles_ || !scene_.bubbles.escaped_air) return;
+  for (const EscapedParticle& e : gone)
+    if (e.sign > 0) escaped_air_.push_back(e);
 }
 
 void Simulation::advance_bubbles(float dt, StepStats& st) {

@@ -10,6 +10,8 @@
 #include "sim/grid/mac_grid.h"
 #include "sim/grid/advection.h"
 #include "sim/grid/pressure_projection.h"
+#include "sim/grid/two_phase.h"
+#include "sim/grid/viscosity.h"
 #include "sim/levelset/particle_level_set.h"
 #include "sim/scene/scene.h"
 
@@ -182,11 +184,18 @@ class Simulation {
   void phase_advect(float dt);
   void phase_forces(float dt, StepStats& st);
   void phase_viscosity(float dt, StepStats& st);
+  /// The densities and viscosities phase_viscosity solves with (both backends).
+  PhaseProperties viscosity_properties() const;
+  /// Records a viscosity solve in st; throws NumericalError when it did not converge.
+  static void finish_viscosity(const ViscosityResult& r, StepStats& st);
   void phase_project(float dt, StepStats& st);
   void phase_extrapolate();
   void phase_levelset(float dt);
   void phase_reinit();
   void phase_reseed();
+  /// Two-phase reseeding's escaped particles (taken from the set): the air ones become
+  /// bubbles at the next step when the scene turns escaped air into bubbles.
+  void keep_escaped_air(const std::vector<EscapedParticle>& gone);
   ProjectionSettings projection_settings() const;
   OpenBoundaryValue open_boundary_air() const;
   bool reinit_due() const;

@@ -4,18 +4,11 @@
 #include <cstring>
 
 #include "sim/core/error.h"
+#include "sim/vulkan/double_words.h"
 #include "sim/levelset/level_set.h"
 
 namespace bubbles::gpu {
 namespace {
-
-/// A double split into the two 32-bit words GLSL's packDouble2x32 takes (lo, hi).
-void split_double(double v, uint& lo, uint& hi) {
-  uint64_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  lo = uint(bits & 0xffffffffu);
-  hi = uint(bits >> 32);
-}
 
 /// GpuGridReduce::flags bit: sum in the CPU's order (parallel_reduce), bitwise its result.
 constexpr uint32_t kCpuOrder = 4u;

@@ -2,9 +2,8 @@
 /// The particle level set's particles on the device (Enright et al. 2002), mirroring
 /// ParticleLevelSet (sim/levelset/particle_level_set.h): SoA buffers x, y, z, radius
 /// (float, world m) and sign (int32, +-1), in the host set's storage order. advect,
-/// correct, adjust_radii and take_escaped run on the device; seeding and reseeding
-/// (random, once per reseed interval) stay on the host: download(), reseed with
-/// ParticleLevelSet, upload().
+/// correct, adjust_radii, take_escaped and reseed run on the device; the first seeding
+/// stays on the host (ParticleLevelSet::seed, then the constructor or upload()).
 #include <cstdint>
 #include <vector>
 
@@ -58,6 +57,18 @@ class DeviceParticleLevelSet {
   /// (flag, prefix scan, scatter). Submits the stream; reads back the count and the list.
   std::vector<EscapedParticle> take_escaped(Stream& s, const DeviceField& phi, int sign);
 
+  /// ParticleLevelSet::reseed(phi) (Enright et al. 2002): drops particles with |phi(x_p)|
+  /// > band + half a cell diagonal, trims seeding (cell, sign) buckets holding more than
+  /// particles_per_cell (the deepest non-escaped go), tops up those holding fewer from
+  /// the CPU's Pcg32 streams keyed by (seed, generation, bucket) with the same attraction
+  /// steps, and orders the particles by cell (stable). Same particles in the same order
+  /// as the CPU: bitwise where the device rounds / and sqrt exactly (lavapipe), else within
+  /// those roundings. Integer atomics only (counting sorts, scans). Submits the stream twice
+  /// and reads back three uints (kept, new slots, final count).
+  void reseed(Stream& s, const DeviceField& phi);
+  /// The count of (re)seedings so far (ParticleLevelSet::State::generation).
+  uint64_t generation() const { return generation_; }
+
   /// Number of particles.
   uint32_t size() const { return n_; }
   /// The SoA buffers (first size() elements valid): x, y, z, radius (m), sign (int32).
@@ -71,13 +82,19 @@ class DeviceParticleLevelSet {
   struct Soa {
     Buffer x, y, z, r, s;
   };
+  /// SoA buffers for `capacity` particles.
+  Soa allocate_soa(uint32_t capacity) const;
+  /// flags_, keys_, scan_, escaped_ for capacity_ particles.
+  void allocate_scratch();
   GpuPlsParams params() const;
+  GpuPlsReseedParams reseed_params() const;
   uint32_t groups() const;
   uint32_t read_word(const Buffer& b, uint32_t index) const;
 
   Context& ctx_;
   GridDesc grid_;
   PlsParams pls_;
+  int ppc_ = 0;
   uint64_t seed_ = 0, generation_ = 0;
   uint32_t n_ = 0, capacity_ = 0;
   Soa a_, b_;  // a_: the particles; b_: compaction target
@@ -85,6 +102,12 @@ class DeviceParticleLevelSet {
   DeviceScan prefix_;
   ParticleBinning binning_;
   Kernel advect_, compact_, escape_flags_, correct_keys_, correct_gather_, adjust_radii_;
+  // Reseeding: kernels, s*phi per particle, bucket needs and their scan, the new
+  // particles' slots (cand_, placed flags, their scan) and the cell keys of the final sort.
+  Kernel reseed_keys_, reseed_trim_, reseed_seed_, reseed_append_, reseed_cell_keys_, reseed_gather_;
+  Buffer sphi_, need_, offset_, placed_, placed_scan_, cell_keys_;
+  Soa cand_;
+  std::vector<Buffer> retired_;  // outgrown reseeding scratch (see ensure_capacity)
 };
 
 }  // namespace bubbles::gpu

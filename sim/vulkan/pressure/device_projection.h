@@ -1,12 +1,13 @@
 #pragma once
 /// The free-surface pressure projection on the device: a mirror of
-/// PressureProjection::project (sim/grid/pressure_projection.h) for ProjectionSettings
-/// with surface_tension == 0; two_phase is handed to DeviceTwoPhaseProjection
-/// (device_two_phase.h). The free-surface path: ghost-fluid Dirichlet p = 0 at the
-/// level set (eq. P1, Gibou et al. 2002), Neumann at blocked faces, multigrid-
-/// preconditioned CG in double (DeviceMultigrid), the velocity update of eq. (P2),
-/// face_valid and the pressure in Pa. Same cell kinds, diagonal, right side, enclosed-
-/// region pinning, CG recurrences and stopping rule ||r||_inf <= tolerance ||b||_inf.
+/// PressureProjection::project (sim/grid/pressure_projection.h), surface tension included;
+/// two_phase is handed to DeviceTwoPhaseProjection (device_two_phase.h). The free-surface
+/// path: ghost-fluid Dirichlet p = 0 (sigma kappa with surface tension, Kang, Fedkiw & Liu
+/// 2000) at the level set (eq. P1, Gibou et al. 2002), Neumann at blocked faces,
+/// multigrid-preconditioned CG in double (DeviceMultigrid, DeviceCg), the velocity update
+/// of eq. (P2), face_valid and the pressure in Pa. Same cell kinds, diagonal, right side,
+/// curvature, enclosed-region pinning, CG recurrences and stopping rule
+/// ||r||_inf <= tolerance ||b||_inf.
 #include <array>
 #include <memory>
 #include <utility>
@@ -15,7 +16,9 @@
 #include "sim/grid/mac_grid.h"
 #include "sim/grid/pressure_projection.h"
 #include "sim/vulkan/device_grid.h"
+#include "sim/vulkan/pressure/device_cg.h"
 #include "sim/vulkan/pressure/device_multigrid.h"
+#include "sim/vulkan/pressure/device_surface_tension.h"
 #include "sim/vulkan/pressure/device_two_phase.h"
 #include "sim/vulkan/vulkan_context.h"
 
@@ -33,8 +36,11 @@ class DeviceProjection {
   ///  - ps.two_phase: delegates to DeviceTwoPhaseProjection (device_two_phase.h, its own
   ///    hierarchy and read-backs; writes this object's pressure(), face_valid() and
   ///    scaled_pressure(); multigrid() and apply_matrix() stay the free-surface ones).
-  ///  - Throws std::invalid_argument when ps.surface_tension != 0 (not on the device), NumericalError for a non-finite divergence or CG value,
-  ///    InvariantError when the coarsest factor meets a non-positive pivot.
+  ///  - ps.surface_tension > 0 (N/m): the curvature of phi is computed on the device first
+  ///    (curvature(); as level_set_curvature) and the jump sigma kappa enters the right
+  ///    side and the face update as on the CPU (both models); <= 0 is off, as on the CPU.
+  ///  - Throws NumericalError for a non-finite divergence or CG value, InvariantError
+  ///    when the coarsest factor meets a non-positive pivot.
   /// Submits `s` (what was recorded before runs first). Read-backs of one call:
   ///  - setup: one uint32 pair {changed, unreached} per batch of three flood-fill line
   ///    sweeps (one batch when every water cell reaches air along x, y, z lines), then
@@ -67,9 +73,10 @@ class DeviceProjection {
   double dot_zr_now(Stream& s);
   /// Levels of the hierarchy of the last projection.
   int multigrid_levels() const { return mg_.level_count(); }
+  /// Curvature (1/m, cell-centred) of the last projection with surface tension (tests).
+  const DeviceField& curvature() const { return kappa_; }
 
  private:
-  void record_pinned_residual(Stream& s);
   GpuCgOp cg_op(int mode) const;
   std::array<uint32_t, 3> interior_groups() const;
 
@@ -78,10 +85,11 @@ class DeviceProjection {
   PaddedLayout layout_;
   DeviceMultigrid mg_;
   MultigridSettings mg_settings_;
-  Kernel classify_, zero_blocked_, assemble_, reach_, sweep_, bmax_, copy_rhs_, apply_, update_, zr_, direction_, final_,
-      velocity_, to_pa_, region_sum_;
-  Buffer kind_, reached_, flags_, x_, r_, p_, q_, partial_, status_, label_;
-  DeviceField pressure_;
+  DeviceCg cg_;
+  DeviceCurvature curvature_;
+  Kernel classify_, zero_blocked_, assemble_, reach_, sweep_, apply_, velocity_, to_pa_;
+  Buffer kind_, reached_, flags_, x_;
+  DeviceField pressure_, kappa_;
   std::array<DeviceMask, 3> face_valid_;
   int regions_ = 0;  ///< enclosed (pinned) regions of the current projection
   std::unique_ptr<DeviceTwoPhaseProjection> two_phase_;  ///< created on the first two-phase call

@@ -20,6 +20,7 @@
 #include "sim/vulkan/levelset/device_particle_level_set.h"
 #include "sim/vulkan/levelset/device_reinitializer.h"
 #include "sim/vulkan/levelset/particle_binning.h"
+#include "tests/vulkan/levelset/swirl_field.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
 namespace bubbles::gpu {
@@ -158,23 +159,7 @@ TEST(LevelsetReinitialize, SlabWithOneCellInZMatchesCpuBitForBit) {
   expect_reinit_parity(*ctx, g, phi, 5);
 }
 
-/// A swirl around the y axis plus a vertical shear (m/s), on the MAC faces.
-MacVelocity swirl(const GridDesc& g) {
-  MacVelocity v(g);
-  const Vec3f c = g.origin + g.extent() * 0.5f;
-  for (int a = 0; a < 3; ++a) {
-    const Vec3i r = g.face_res(a);
-    for (int k = 0; k < r.z; ++k)
-      for (int j = 0; j < r.y; ++j)
-        for (int i = 0; i < r.x; ++i) {
-          const Vec3f p = g.face_center(a, i, j, k) - c;
-          const float u[3] = {-2.0f * p.z + 0.3f * std::sin(9.0f * p.y), 0.8f * std::cos(6.0f * p.x + 3.0f * p.z),
-                              2.0f * p.x};
-          v[a](i, j, k) = u[a];
-        }
-  }
-  return v;
-}
+using testing::swirl;
 
 void expect_same_particles(const ParticleLevelSet& a, const ParticleLevelSet& b) {
   ASSERT_EQ(a.size(), b.size());

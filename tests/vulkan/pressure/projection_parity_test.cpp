@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <stdexcept>
 
 #include "sim/grid/pressure_projection.h"
 #include "tests/vulkan/pressure/pressure_test_util.h"
@@ -133,21 +132,6 @@ TEST(DeviceProjection, RepeatedProjectionsOnChangingScenesEachMatchCpu) {
   SloshTank c = make_slosh_tank(res, true, true);
   DeviceProjection dev(*ctx, a.g);
   for (const SloshTank* t : {&a, &b, &c}) expect_parity(run_both(*ctx, *t, 0.01f, dev));
-}
-
-TEST(DeviceProjection, RejectsSurfaceTensionWithAndWithoutTwoPhase) {
-  BUBBLES_REQUIRE_VULKAN(ctx);
-  const SloshTank t = make_slosh_tank({8, 8, 8}, false, false);
-  testing::DeviceTank d(*ctx, t);
-  DeviceProjection dev(*ctx, t.g);
-  Stream s(*ctx);
-  ProjectionSettings two;
-  two.two_phase = true;
-  two.surface_tension = 0.07f;
-  EXPECT_THROW(dev.project(s, d.solids, d.phi, 0.01f, d.u, two), std::invalid_argument);
-  ProjectionSettings st;
-  st.surface_tension = 0.07f;
-  EXPECT_THROW(dev.project(s, d.solids, d.phi, 0.01f, d.u, st), std::invalid_argument);
 }
 
 }  // namespace

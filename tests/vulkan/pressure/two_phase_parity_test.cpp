@@ -143,11 +143,12 @@ TEST(DeviceTwoPhaseProjection, FaceCoefficientsEqualWaterOverFaceDensityExactly)
   std::array<DeviceMask, 3> valid{DeviceMask(*ctx, t.g.face_res(0)), DeviceMask(*ctx, t.g.face_res(1)),
                                   DeviceMask(*ctx, t.g.face_res(2))};
   DeviceField pressure(*ctx, t.g.res);
+  const DeviceField kappa(*ctx, t.g.res);  // curvature: not read without surface tension
   const PaddedLayout l(t.g.res);
   Buffer x(*ctx, size_t(l.count) * 8);
   Stream s(*ctx);
   s.fill(x, 0u);
-  tp.project(s, d.solids, d.phi, 0.01f, d.u, ps, MultigridSettings{}, x, pressure, valid);
+  tp.project(s, d.solids, d.phi, kappa, 0.01f, d.u, ps, MultigridSettings{}, x, pressure, valid);
   s.submit();
   const PhaseProperties m{ps.density, ps.air_density, 0.0f, 0.0f};
   size_t checked = 0;
@@ -182,11 +183,12 @@ TEST(DeviceTwoPhaseProjection, VariableMultigridLevelsEqualTheCpuHierarchy) {
   std::array<DeviceMask, 3> valid{DeviceMask(*ctx, t.g.face_res(0)), DeviceMask(*ctx, t.g.face_res(1)),
                                   DeviceMask(*ctx, t.g.face_res(2))};
   DeviceField pressure(*ctx, t.g.res);
+  const DeviceField kappa(*ctx, t.g.res);  // curvature: not read without surface tension
   const PaddedLayout l(t.g.res);
   Buffer x(*ctx, size_t(l.count) * 8);
   Stream s(*ctx);
   s.fill(x, 0u);
-  tp.project(s, d.solids, d.phi, 0.01f, d.u, ps, MultigridSettings{}, x, pressure, valid);
+  tp.project(s, d.solids, d.phi, kappa, 0.01f, d.u, ps, MultigridSettings{}, x, pressure, valid);
   s.submit();
   MultigridPreconditioner cpu;
   cpu.resize(t.g.res, std::array<bool, 6>{}, MultigridSettings{}, true);

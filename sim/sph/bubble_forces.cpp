@@ -172,31 +172,13 @@ void add_bubble_coupling_forces(BubbleParticles& p, const BubbleCouplingInputs& 
   BUBBLES_CHECK(!preset.lift_on || in.omega.size() == n);
   BUBBLES_CHECK(in.lone.empty() || in.lone.size() == n);
   BUBBLES_CHECK(in.ids.empty() || in.ids.size() == n);
-  const float rho_w = float(preset.fluid.rho_w), rho_a = float(preset.fluid.rho_a);
-  const Vec3f up = normalize(-preset.fluid.gravity);
-  const float k_lift = preset.lift_k();
+  const BubbleCouplingForce force(preset);
   parallel_for(int64_t(n), [&](int64_t i) {
     const size_t k = size_t(i);
-    const float r = p.radius[k];
-    const float V = bubble_volume(r);
-    const float m_eff = effective_mass(r, preset);
-    const Vec3f v_rel = p.velocity(k) - in.u[k];
-    Vec3f f{};
-    if (preset.drag_on) f += drag_force(v_rel, r, float(drag_k_for(r, double(length(v_rel)), preset)));
-    if (preset.lift_on) f += lift_force(v_rel, in.omega[k], V, k_lift);
-    if (preset.buoyancy_on) {
-      if (preset.buoyancy_mode == BuoyancyMode::kVolume) {
-        f += buoyancy_force(V, rho_w, rho_a, preset.fluid.gravity);
-      } else {
-        const double u_t = terminal_speed_for_radius(r, preset);
-        const float drag_ut = preset.drag_on ? float(drag_k_for(r, u_t, preset) * double(r) * r * u_t * u_t) : 0.0f;
-        f += terminal_force(dot(v_rel, up), float(u_t), preset.terminal_rate, m_eff, drag_ut, up);
-      }
-    }
-    if (preset.disturbance_on && (in.lone.empty() || in.lone[k] != 0)) {
-      const uint64_t id = in.ids.empty() ? uint64_t(k) : uint64_t(in.ids[k]);
-      f += disturbance_force(in.seed, id, in.step, preset.disturbance_accel, m_eff);
-    }
+    const bool lone = in.lone.empty() || in.lone[k] != 0;
+    const uint64_t id = in.ids.empty() ? uint64_t(k) : uint64_t(in.ids[k]);
+    Vec3f f = force(p.radius[k], p.velocity(k), in.u[k], preset.lift_on ? in.omega[k] : Vec3f{}, lone, id, in.seed,
+                    in.step);
     if (mode == ForceWrite::kAdd) f += p.force(k);
     p.set_force(k, f);
   });

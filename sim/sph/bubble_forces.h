@@ -237,8 +237,53 @@ struct BubbleCouplingInputs {
   uint64_t step = 0;               ///< substep counter (disturbance key)
 };
 
+/// One bubble's coupling force (N): drag + lift + buoyancy (volume or terminal) +
+/// disturbance, each per its switch in the preset, summed in that order. The preset's
+/// per-run constants are taken once (construction); operator() is the per-bubble body of
+/// add_bubble_coupling_forces, so a caller that fuses it into another per-bubble pass
+/// (BubbleSystem's integration) gets the launcher's result bitwise.
+class BubbleCouplingForce {
+ public:
+  explicit BubbleCouplingForce(const BubblePreset& preset)
+      : pr_(preset),
+        rho_w_(float(preset.fluid.rho_w)),
+        rho_a_(float(preset.fluid.rho_a)),
+        up_(normalize(-preset.fluid.gravity)),
+        k_lift_(preset.lift_k()) {}
+
+  /// Force on a bubble of radius r (m), velocity v (m/s), in water moving at u (m/s) with
+  /// vorticity omega (1/s, read only with lift on); `lone` gives it the disturbance (§4.3),
+  /// keyed by (seed, id, step).
+  Vec3f operator()(float r, Vec3f v, Vec3f u, Vec3f omega, bool lone, uint64_t id, uint64_t seed,
+                   uint64_t step) const {
+    const float V = bubble_volume(r);
+    const float m_eff = effective_mass(r, pr_);
+    const Vec3f v_rel = v - u;
+    Vec3f f{};
+    if (pr_.drag_on) f += drag_force(v_rel, r, float(drag_k_for(r, double(length(v_rel)), pr_)));
+    if (pr_.lift_on) f += lift_force(v_rel, omega, V, k_lift_);
+    if (pr_.buoyancy_on) {
+      if (pr_.buoyancy_mode == BuoyancyMode::kVolume) {
+        f += buoyancy_force(V, rho_w_, rho_a_, pr_.fluid.gravity);
+      } else {
+        const double u_t = terminal_speed_for_radius(r, pr_);
+        const float drag_ut = pr_.drag_on ? float(drag_k_for(r, u_t, pr_) * double(r) * r * u_t * u_t) : 0.0f;
+        f += terminal_force(dot(v_rel, up_), float(u_t), pr_.terminal_rate, m_eff, drag_ut, up_);
+      }
+    }
+    if (pr_.disturbance_on && lone) f += disturbance_force(seed, id, step, pr_.disturbance_accel, m_eff);
+    return f;
+  }
+
+ private:
+  const BubblePreset& pr_;
+  float rho_w_, rho_a_;
+  Vec3f up_;
+  float k_lift_;
+};
+
 /// Per-bubble coupling force of every particle: drag + lift + buoyancy (volume or
-/// terminal) + disturbance, each per its switch in preset. Writes p.fx, fy, fz (replace
+/// terminal) + disturbance, each per its switch in preset (BubbleCouplingForce). Writes p.fx, fy, fz (replace
 /// or add). Writes only particle n's own outputs; thread-count independent.
 /// The water reaction of drag and lift is -(f_drag + f_lift) (the caller spreads it).
 void add_bubble_coupling_forces(BubbleParticles& p, const BubbleCouplingInputs& in, const BubblePreset& preset,

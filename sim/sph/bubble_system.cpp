@@ -14,9 +14,11 @@ namespace {
 
 /// Cell coordinate along axis a (floor, clamped to [0, res-1]; NaN -> 0) of world x.
 int axis_cell(const GridDesc& g, float x, int a) {
-  const float c = std::floor((x - g.origin[a]) / g.dx);
+  // floor(q) clamped to [0, res - 1] (NaN -> 0) without the floor: floor(q) > 0 iff
+  // q >= 1, and for q >= 1 floor(q) < hi iff q < hi (hi an integer) and int(q) = floor(q).
+  const float q = (x - g.origin[a]) / g.dx;
   const float hi = float(g.res[a] - 1);
-  return !(c > 0.0f) ? 0 : (c < hi ? int(c) : g.res[a] - 1);
+  return !(q >= 1.0f) ? 0 : (q < hi ? int(q) : g.res[a] - 1);
 }
 
 Vec3i cell_of(const GridDesc& g, Vec3f x) { return {axis_cell(g, x.x, 0), axis_cell(g, x.y, 1), axis_cell(g, x.z, 2)}; }
@@ -414,8 +416,8 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
     if (s_max > 0.0) dt = std::min(dt, double(s_.cfl) * r_min / s_max);
     dt = std::max(dt, remaining / double(s_.max_substeps - st.substeps));
     if (remaining - dt < 1e-6 * double(dt_grid)) dt = remaining;  // no sliver substeps
-    laps.lap("bubbles.sub_u_interp_cfl");
-    substep(g, solid, u, phi, float(dt), st);
+    laps.lap("bubbles.sub_sample_water_cfl");  // u, omega and the feedback at every bubble
+    substep(g, solid, phi, float(dt), st);
     laps = Laps(times_);
     remaining -= dt;
     st.substeps += 1;
@@ -434,44 +436,49 @@ BubbleStepStats BubbleSystem::advance(const GridDesc& g, const SolidBoundary& so
 }
 
 void BubbleSystem::sample_water(const GridDesc& g, const MacVelocity& u, float rho_w) {
-  // u at every bubble and, with the water feedback on, the velocity change the reactions
-  // accumulated so far this grid step cause there (the accumulator is only written after
-  // the integration, so sampling it here, at the substep's start positions, is what the
-  // integration would sample): one stencil per axis, the grid read once per bubble.
+  // u at every bubble, the vorticity (when lift or vorticity confinement needs it) and,
+  // with the water feedback on, the velocity change the reactions accumulated so far this
+  // grid step cause there (the accumulator is only written after the integration, so
+  // sampling it here, at the substep's start positions, is what the integration would
+  // sample): one stencil per axis, the grid read once per bubble, in one pass.
   const size_t n = p_.size();
   u_at_.resize(n);
   const std::span<const uint32_t> order = ngrid_.sorted_indices();
   BUBBLES_CHECK_EQ(order.size(), n);
-  if (!s_.water_feedback) {
-    parallel_for(int64_t(n), [&](int64_t q) {
-      const uint32_t k = order[size_t(q)];
-      u_at_[k] = sample_velocity_with_feedback(g, u, nullptr, 0.0, p_.position(k), nullptr, nullptr);
-    });
-    return;
+  const bool need_omega = s_.preset.lift_on || s_.sph.vorticity_on;
+  if (need_omega) {
+    ensure_vorticity(g, u);
+    w_at_.resize(n);
   }
-  du_at_.resize(n);
-  inv_own_at_.resize(n);
+  const bool feedback = s_.water_feedback;
+  if (feedback) {
+    du_at_.resize(n);
+    inv_own_at_.resize(n);
+  }
+  // Before the first deposit of a grid step every face impulse is +0, so du is +0: the
+  // face impulses are not read then (same result).
+  const bool any_impulse = feedback && acc_.deposited();
   const std::vector<double>* J[3] = {&acc_.face_impulse(0), &acc_.face_impulse(1), &acc_.face_impulse(2)};
   const double inv_mass = 1.0 / (double(rho_w) * double(g.dx) * g.dx * g.dx);
   parallel_for(int64_t(n), [&](int64_t q) {
     const uint32_t k = order[size_t(q)];
-    u_at_[k] = sample_velocity_with_feedback(g, u, J, inv_mass, p_.position(k), &du_at_[k], &inv_own_at_[k]);
+    const Vec3f x = p_.position(k);
+    if (!feedback) u_at_[k] = sample_velocity_with_feedback(g, u, nullptr, 0.0, x, nullptr, nullptr);
+    else if (any_impulse) u_at_[k] = sample_velocity_with_feedback(g, u, J, inv_mass, x, &du_at_[k], &inv_own_at_[k]);
+    else {
+      u_at_[k] = sample_velocity_with_feedback(g, u, nullptr, inv_mass, x, nullptr, &inv_own_at_[k]);
+      du_at_[k] = Vec3f{};
+    }
+    if (need_omega) w_at_[k] = sample_vorticity_cell_space(omega_grid_, g.to_cell_space(x));
   });
 }
 
-void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi,
+void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const Array3f& phi,
                            float dt, BubbleStepStats& st) {
   const BubblePreset& pr = s_.preset;
   const size_t n = p_.size();
   const int64_t ni = int64_t(n);
   Laps laps(times_);
-
-  const bool need_omega = pr.lift_on || s_.sph.vorticity_on;
-  if (need_omega) {
-    ensure_vorticity(g, u);
-    interpolate_vorticity(g, omega_grid_, p_, w_at_, ngrid_.sorted_indices());
-  }
-  laps.lap("bubbles.sub_omega_interp");
 
   // SPH density + pair forces (eqs. 3, 4, 7, 8) -> p_.f (overwrite), in the neighbour
   // grid's slot order; the same sweep counts each bubble's neighbours for the lone test.
@@ -482,26 +489,14 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
       ForceWrite::kOverwrite, sph_work_, rad, others_);
   laps.lap("bubbles.sub_sph");
 
-  // Lone bubbles (no other bubble within the interaction radius) get the disturbance (§4.3).
-  std::span<const uint8_t> lone;
-  if (pr.disturbance_on) {
-    lone_.resize(n);
-    parallel_for(ni, [&](int64_t i) { lone_[size_t(i)] = others_[size_t(i)] == 0 ? 1 : 0; });
-    lone = lone_;
-  }
-
-  // Non-exchanged forces: buoyancy (§4.4) and disturbance (§4.3) on top of the pair forces.
-  // Drag and lift are taken below (drag implicitly), so the launcher runs without them.
+  // Non-exchanged forces: buoyancy (§4.4) and the disturbance (§4.3) of lone bubbles (no
+  // other bubble within the interaction radius), added to the pair forces in the
+  // integration pass below (add_bubble_coupling_forces' per-bubble body, fused). Drag and
+  // lift are taken there too (drag implicitly), so this force runs without them.
   BubblePreset pb = pr;
   pb.drag_on = false;
   pb.lift_on = false;
-  BubbleCouplingInputs in;
-  in.u = u_at_;
-  in.lone = lone;
-  in.ids = ids_;
-  in.seed = s_.seed;
-  in.step = step_;
-  add_bubble_coupling_forces(p_, in, pb, ForceWrite::kAdd);
+  const BubbleCouplingForce non_exchanged(pb);
   const Vec3f up = normalize(-pr.fluid.gravity);
   const bool terminal_drag = pr.buoyancy_on && pr.buoyancy_mode == BuoyancyMode::kTerminal && pr.drag_on;
   const float k_lift = pr.lift_k();
@@ -521,7 +516,8 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
     const float r = p_.radius[k];
     const float m = effective_mass(r, pr);
     const float inv_m = 1.0f / m;
-    Vec3f f_nw = p_.force(k);
+    Vec3f f_nw = non_exchanged(r, p_.velocity(k), u_at_[k], Vec3f{}, others_[k] == 0, ids_[k], s_.seed, step_);
+    f_nw += p_.force(k);
     if (terminal_drag) {
       // terminal_force's F_drag(U_t) term, dropped above with drag_on = false.
       const double u_t = terminal_speed_for_radius(r, pr);
@@ -618,37 +614,30 @@ void BubbleSystem::substep(const GridDesc& g, const SolidBoundary& solid, const 
   acc_.add_impulses(p_, impulse_, 1.0f);  // at the substep's start positions (where u was sampled)
   laps.lap("bubbles.sub_reactions");
 
-  // Move with walls and obstacles; flag non-finite states.
-  parallel_for(ni, [&](int64_t i) {
+  // Move with walls and obstacles, and popping (§3.3) at the new position in the same
+  // pass: a centre in air -> removed, its momentum m_eff v handed to the water. A
+  // non-finite state ends the step (NumericalError) before anything pops.
+  const bool pop_test = phi.count() != 0;
+  const double nonfinite = parallel_max(ni, [&](int64_t i) {
     const size_t k = size_t(i);
     Vec3f v = p_.velocity(k);
     const Vec3f x = move_bubble(g, solid, p_.position(k), v, p_.radius[k], dt);
     p_.set_position(k, x);
     p_.set_velocity(k, v);
-    flag_[k] = finite3(x) && finite3(v) ? 0 : 1;
-  });
-  if (parallel_max(ni, [&](int64_t i) { return double(flag_[size_t(i)]); }) > 0.0)
-    throw NumericalError("bubbles: non-finite bubble state at substep " + std::to_string(step_));
-  ++step_;
-  laps.lap("bubbles.sub_move");
-
-  // Popping (§3.3): centre in air -> removed, momentum m_eff v handed to the water.
-  struct PopLap {
-    Laps& l;
-    ~PopLap() { l.lap("bubbles.sub_pop"); }
-  } pop_lap{laps};
-  if (phi.count() == 0) return;
-  parallel_for(ni, [&](int64_t i) {
-    const size_t k = size_t(i);
-    const bool pop = sample_cell(g, phi, p_.position(k)) > 0.0f;
+    const bool pop = pop_test && sample_cell(g, phi, x) > 0.0f;
     flag_[k] = pop ? 1 : 0;
-    impulse_[k] = pop ? p_.velocity(k) * effective_mass(p_.radius[k], pr) : Vec3f{};
+    impulse_[k] = pop ? v * effective_mass(p_.radius[k], pr) : Vec3f{};
+    return finite3(x) && finite3(v) ? 0.0 : 1.0;
   });
-  const size_t popped = size_t(parallel_sum(ni, [&](int64_t i) { return double(flag_[size_t(i)]); }));
-  if (popped == 0) return;
-  acc_.add_impulses(p_, impulse_, 1.0f);
-  remove_flagged(&st.popped);
-  refresh_radius_range();
+  if (nonfinite > 0.0) throw NumericalError("bubbles: non-finite bubble state at substep " + std::to_string(step_));
+  ++step_;
+  const size_t popped = pop_test ? size_t(parallel_sum(ni, [&](int64_t i) { return double(flag_[size_t(i)]); })) : 0;
+  if (popped != 0) {
+    acc_.add_impulses(p_, impulse_, 1.0f);
+    remove_flagged(&st.popped);
+    refresh_radius_range();
+  }
+  laps.lap("bubbles.sub_move_pop");
 }
 
 void BubbleSystem::save_state(StateWriter& w, const std::string& prefix) const {

@@ -229,8 +229,8 @@ class BubbleSystem {
   // emit()'s body: new bubbles into (out, out_ids) while live + out.size() < max_bubbles.
   void emit_into(const GridDesc& g, const SolidBoundary& solid, float dt, size_t live, BubbleParticles& out,
                  std::vector<uint32_t>& out_ids, BubbleStepStats& st);
-  void substep(const GridDesc& g, const SolidBoundary& solid, const MacVelocity& u, const Array3f& phi, float dt,
-               BubbleStepStats& st);
+  // One substep from the water sampled by sample_water() at the bubbles' current positions.
+  void substep(const GridDesc& g, const SolidBoundary& solid, const Array3f& phi, float dt, BubbleStepStats& st);
   void remove_flagged(size_t* counter);  // drops bubbles with flag_ set, adds the count
   void refresh_radius_range();           // r_min_, r_max_ from the radii (after any add/remove)
   void build_neighbors(const GridDesc& g);  // ngrid_ over the bubbles' box; sets box_lo_/hi_
@@ -270,7 +270,7 @@ class BubbleSystem {
   std::vector<OwnTrail> trail_tmp_;
   std::vector<double> shape_cd_;    // per bubble: DragKEvaluator::shape_cd(r), set once per advance()
   std::vector<uint32_t> others_, id_tmp_;
-  std::vector<uint8_t> lone_, flag_;
+  std::vector<uint8_t> flag_;
 };
 
 }  // namespace bubbles

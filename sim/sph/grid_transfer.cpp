@@ -40,14 +40,6 @@ inline float centred_derivative(const GridDesc& g, const MacVelocity& u, int a, 
 // touch disjoint faces.
 inline Vec3i stencil_base(const FaceStencil (&st)[3]) { return {st[0].i[0], st[1].j[0], st[2].k[0]}; }
 
-// Trilinear samples of the three cell-centred vorticity components at cell-space point c:
-// bitwise {sample_cell_space(omega[0], c), ...} (same clamps, NaN -> 0, and the same lerp
-// order as TrilinearStencil) with one stencil for the three fields and no libm calls.
-inline Vec3f sample_cells3(const std::array<Array3f, 3>& omega, Vec3f c) {
-  const CornerStencil st = corner_stencil(omega[0].size(), c);
-  return {st.value(omega[0].data()), st.value(omega[1].data()), st.value(omega[2].data())};
-}
-
 }  // namespace
 
 Vec3f cell_vorticity(const GridDesc& g, const MacVelocity& u, int i, int j, int k) {
@@ -114,7 +106,7 @@ void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omeg
   w_at.resize(p.size());
   parallel_for(int64_t(p.size()), [&](int64_t q) {
     const uint32_t n = order[size_t(q)];
-    w_at[n] = sample_cells3(omega, g.to_cell_space(p.position(n)));
+    w_at[n] = sample_vorticity_cell_space(omega, g.to_cell_space(p.position(n)));
   });
 }
 
@@ -142,12 +134,43 @@ void ReactionAccumulator::configure(const GridDesc& g, const SolidBoundary* soli
   for (int b = 0; b < 3; ++b) tile_dims_[b] = std::max(1, (g.res[b] + kTile - 1) / kTile);
   particle_total_ = {};
   dropped_total_ = {};
+  deposited_ = false;
+}
+
+void ReactionAccumulator::touched_faces(int a, Vec3i& lo, Vec3i& hi) const {
+  // A particle whose base cell lies in tiles [tlo, thi] touches faces base + {-1, 0, 1}
+  // (stencil_base), so along every axis faces [kTile tlo - 1, kTile thi + kTile].
+  const Vec3i fr = grid_.face_res(a);
+  for (int b = 0; b < 3; ++b) {
+    lo[b] = std::max(0, kTile * touched_lo_[b] - 1);
+    hi[b] = std::min(fr[b] - 1, kTile * touched_hi_[b] + kTile);
+  }
+}
+
+template <class F>
+void ReactionAccumulator::for_touched_rows(int a, F&& f) const {
+  if (!deposited_) return;
+  Vec3i lo, hi;
+  touched_faces(a, lo, hi);
+  const Vec3i fr = grid_.face_res(a);
+  const int64_t ny = hi.y - lo.y + 1, rows = ny * (hi.z - lo.z + 1);
+  const size_t len = size_t(hi.x - lo.x + 1);
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 8), [&](const tbb::blocked_range<int64_t>& r) {
+    for (int64_t row = r.begin(); row != r.end(); ++row) {
+      const size_t j = size_t(lo.y + row % ny), k = size_t(lo.z + row / ny);
+      f(size_t(lo.x) + size_t(fr.x) * (j + size_t(fr.y) * k), len);
+    }
+  });
 }
 
 void ReactionAccumulator::reset() {
-  for (auto& f : impulse_) std::fill(f.begin(), f.end(), 0.0);
+  for (int a = 0; a < 3; ++a) {
+    double* imp = impulse_[size_t(a)].data();
+    for_touched_rows(a, [&](size_t first, size_t len) { std::fill(imp + first, imp + first + len, 0.0); });
+  }
   particle_total_ = {};
   dropped_total_ = {};
+  deposited_ = false;
 }
 
 void ReactionAccumulator::add_impulses(const BubbleParticles& p, std::span<const Vec3f> force, float dt) {
@@ -186,19 +209,29 @@ void ReactionAccumulator::add_impulses(std::span<const float> x, std::span<const
     for (size_t n = 0; n < count; ++n) order_[cursor_[tile_of_[n]]++] = uint32_t(n);
   }
 
-  // 3. Occupied tiles grouped by colour (tile coordinates mod 2).
+  // 3. Occupied tiles grouped by colour (tile coordinates mod 2); their bounding box
+  // joins the touched tiles (reset(), apply_to()).
   colour_start_.assign(9, 0);
   colour_tiles_.clear();
+  Vec3i t_lo = tiles, t_hi{-1, -1, -1};
   for (int colour = 0; colour < 8; ++colour) {
     colour_start_[size_t(colour)] = uint32_t(colour_tiles_.size());
     for (int tz = colour >> 2; tz < tiles.z; tz += 2)
       for (int ty = (colour >> 1) & 1; ty < tiles.y; ty += 2)
         for (int tx = colour & 1; tx < tiles.x; tx += 2) {
           const uint32_t t = uint32_t(tx + tiles.x * (ty + tiles.y * tz));
-          if (tile_start_[t + 1] > tile_start_[t]) colour_tiles_.push_back(t);
+          if (tile_start_[t + 1] == tile_start_[t]) continue;
+          colour_tiles_.push_back(t);
+          const Vec3i tc{tx, ty, tz};
+          for (int b = 0; b < 3; ++b) t_lo[b] = std::min(t_lo[b], tc[b]), t_hi[b] = std::max(t_hi[b], tc[b]);
         }
   }
   colour_start_[8] = uint32_t(colour_tiles_.size());
+  for (int b = 0; b < 3; ++b) {
+    touched_lo_[b] = deposited_ ? std::min(touched_lo_[b], t_lo[b]) : t_lo[b];
+    touched_hi_[b] = deposited_ ? std::max(touched_hi_[b], t_hi[b]) : t_hi[b];
+  }
+  deposited_ = true;
   tile_totals_.assign(colour_tiles_.size(), {});
 
   // 4. Scatter, one colour at a time. Tiles of one colour are kTile >= 2 cells apart, so
@@ -277,10 +310,11 @@ void ReactionAccumulator::apply_to(MacVelocity& acc, float dt_grid, float rho) c
   const double inv = 1.0 / (double(rho) * double(grid_.cell_volume()) * double(dt_grid));
   for (int a = 0; a < 3; ++a) {
     BUBBLES_CHECK_EQ(acc[a].count(), impulse_[size_t(a)].size());
-    const std::vector<double>& imp = impulse_[size_t(a)];
-    Array3f& out = acc[a];
-    parallel_for(int64_t(imp.size()), [&](int64_t n) {
-      if (imp[size_t(n)] != 0.0) out[size_t(n)] += float(imp[size_t(n)] * inv);
+    const double* imp = impulse_[size_t(a)].data();
+    float* out = acc[a].data();
+    for_touched_rows(a, [&](size_t first, size_t len) {
+      for (size_t n = first; n < first + len; ++n)
+        if (imp[n] != 0.0) out[n] += float(imp[n] * inv);
     });
   }
 }
@@ -292,12 +326,16 @@ std::array<double, 3> ReactionAccumulator::apply_to(MacVelocity& acc, float dt_g
     BUBBLES_CHECK_EQ(acc[a].count(), impulse_[size_t(a)].size());
     BUBBLES_CHECK_EQ(face_rho[a].count(), impulse_[size_t(a)].size());
     const std::vector<double>& imp = impulse_[size_t(a)];
-    const Array3f& rho = face_rho[a];
-    Array3f& out = acc[a];
-    parallel_for(int64_t(imp.size()), [&](int64_t n) {
-      const double r = double(rho[size_t(n)]);
-      if (imp[size_t(n)] != 0.0 && r > 0.0) out[size_t(n)] += float(imp[size_t(n)] * inv_v_dt / r);
+    const float* rho = face_rho[a].data();
+    float* out = acc[a].data();
+    for_touched_rows(a, [&](size_t first, size_t len) {
+      for (size_t n = first; n < first + len; ++n) {
+        const double r = double(rho[n]);
+        if (imp[n] != 0.0 && r > 0.0) out[n] += float(imp[n] * inv_v_dt / r);
+      }
     });
+    // The whole array in its fixed chunks (faces off the touched box hold +0), so the sum
+    // is rounded as parallel_sum rounds it.
     unapplied[size_t(a)] = parallel_sum(int64_t(imp.size()), [&](int64_t n) {
       return double(rho[size_t(n)]) > 0.0 ? 0.0 : imp[size_t(n)];
     });

@@ -21,6 +21,7 @@
 #include "sim/core/vec.h"
 #include "sim/grid/mac_grid.h"
 #include "sim/sph/bubble_particles.h"
+#include "sim/sph/corner_stencil.h"
 
 namespace bubbles {
 
@@ -103,6 +104,15 @@ void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array
 /// lo = cell of (box min) - 1, hi = cell of (box max) + 1 covers every sample in a box.
 void compute_vorticity(const GridDesc& g, const MacVelocity& u, std::array<Array3f, 3>& omega, Vec3i lo, Vec3i hi);
 
+/// Trilinear samples of the three cell-centred vorticity components (1/s) at cell-space
+/// point c (GridDesc::to_cell_space): bitwise {sample_cell_space(omega[0], c), ...} (same
+/// clamps, NaN -> 0, same lerp order as TrilinearStencil) with one stencil for the three
+/// fields and no libm calls.
+inline Vec3f sample_vorticity_cell_space(const std::array<Array3f, 3>& omega, Vec3f c) {
+  const CornerStencil st = corner_stencil(omega[0].size(), c);
+  return {st.value(omega[0].data()), st.value(omega[1].data()), st.value(omega[2].data())};
+}
+
 /// w_at[n] = trilinear sample (sample_cell, clamped) of the cell-centred vorticity omega
 /// (1/s) at bubble n, the omega_i of eq. (6). Resizes w_at to p.size().
 void interpolate_vorticity(const GridDesc& g, const std::array<Array3f, 3>& omega, const BubbleParticles& p,
@@ -150,7 +160,8 @@ class ReactionAccumulator {
   /// accumulator. The blocked faces are cached (1 byte per face): call again when the
   /// solid changes.
   void configure(const GridDesc& g, const SolidBoundary* solid);
-  /// Zeroes the face impulses and the totals (call at the start of every grid step).
+  /// Zeroes the face impulses and the totals (call at the start of every grid step). Only
+  /// the faces the particles added since the last reset can have reached are visited.
   void reset();
 
   /// Adds impulses force[n] * dt (N * s) of bubbles at positions (x[n], y[n], z[n]) (world
@@ -174,6 +185,9 @@ class ReactionAccumulator {
   const std::vector<double>& face_impulse(int a) const { return impulse_[size_t(a)]; }
   /// Sum of force * dt over every particle added since reset() (N s, per component).
   const std::array<double, 3>& particle_impulse() const { return particle_total_; }
+  /// False while every face impulse is still exactly +0 since reset()/configure() (no
+  /// add_impulses with a particle since); true after one (even if its impulses were 0).
+  bool deposited() const { return deposited_; }
   /// Part of particle_impulse() that was dropped because all 8 faces of the stencil were
   /// blocked (N s, per component). Deposited = particle_impulse - dropped.
   const std::array<double, 3>& dropped_impulse() const { return dropped_total_; }
@@ -186,6 +200,17 @@ class ReactionAccumulator {
   std::array<bool, 3> interior_blocked_{};              // a blocked face of axis a off its two walls
   std::array<std::vector<double>, 3> impulse_;          // per face of axis a: N s
   std::array<double, 3> particle_total_{}, dropped_total_{};
+  bool deposited_ = false;
+  // Tiles (inclusive) holding the base cell of any particle added since reset(): every
+  // nonzero face lies within one cell of them, so reset() and apply_to() visit only
+  // those faces (touched_faces), not the whole grid.
+  Vec3i touched_lo_{}, touched_hi_{};
+  // Faces of axis a (inclusive index box) that may hold a nonzero impulse.
+  void touched_faces(int a, Vec3i& lo, Vec3i& hi) const;
+  // Calls f(first face index, count) for each x-row of the touched faces of axis a, in
+  // parallel over rows.
+  template <class F>
+  void for_touched_rows(int a, F&& f) const;
   /// Edge of a scatter tile (cells); >= 2 keeps same-colour tiles' faces disjoint.
   static constexpr int kTile = 8;
   struct TileTotals {

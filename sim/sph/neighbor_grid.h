@@ -98,10 +98,12 @@ class NeighborGrid {
 };
 
 inline int NeighborGrid::axis_cell(float x, int axis) const {
-  // floor((x - origin) / cell_size), clamped in float before the cast (no overflow; NaN -> 0).
-  const float c = std::floor((x - origin_[axis]) * inv_cell_size_);
+  // floor((x - origin) / cell_size) clamped to [0, dims - 1] in float before the cast (no
+  // overflow; NaN -> 0), without the floor: floor(q) > 0 iff q >= 1, and for q >= 1
+  // floor(q) < hi iff q < hi (hi an integer) and int(q) = floor(q).
+  const float q = (x - origin_[axis]) * inv_cell_size_;
   const float hi = float(dims_[axis] - 1);
-  return !(c > 0.0f) ? 0 : (c < hi ? int(c) : dims_[axis] - 1);
+  return !(q >= 1.0f) ? 0 : (q < hi ? int(q) : dims_[axis] - 1);
 }
 
 inline Vec3i NeighborGrid::cell_coord(Vec3f x) const { return {axis_cell(x.x, 0), axis_cell(x.y, 1), axis_cell(x.z, 2)}; }

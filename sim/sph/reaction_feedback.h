@@ -50,6 +50,18 @@ inline void corner_feedback(const CornerStencil& st, const double* J, double* su
   *w2 = q;
 }
 
+/// sum_f w_f^2 over the 8 corners of `st`: corner_feedback's *w2 (bitwise), without J.
+inline double corner_weight_squares(const CornerStencil& st) {
+  const double wx[2] = {double(1.0f - st.f[0]), double(st.f[0])}, wy[2] = {double(1.0f - st.f[1]), double(st.f[1])},
+               wz[2] = {double(1.0f - st.f[2]), double(st.f[2])};
+  double q = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double w = wx[corner & 1] * wy[(corner >> 1) & 1] * wz[corner >> 2];
+    q += w * w;
+  }
+  return q;
+}
+
 /// Trilinear sample of face impulses (N s) of axis a at world point x, returned as a
 /// velocity change (m/s) for water of density rho, plus the own-impulse mass (see file).
 /// The clamping matches TrilinearStencil, so weights are those of sample_face.
@@ -79,6 +91,8 @@ inline ReactionFeedback sample_reaction_feedback(const ReactionAccumulator& acc,
 /// (du bitwise equal; inv_own_mass[a] = 1 / M_a = inv_mass sum_f w_f^2 in 1/kg, the
 /// inverse of ReactionFeedback::own_mass up to its rounding) from ONE stencil per axis, so
 /// a bubble reads each face block once per substep. inv_mass = 1 / (rho dx^3) (1/kg).
+/// With J null and inv_own_mass not null only 1 / M_a is written (du untouched): for when
+/// every face impulse is known to be zero.
 inline Vec3f sample_velocity_with_feedback(const GridDesc& g, const MacVelocity& u,
                                            const std::vector<double>* const* J, double inv_mass, Vec3f x,
                                            Vec3f* du, Vec3f* inv_own_mass) {
@@ -91,11 +105,15 @@ inline Vec3f sample_velocity_with_feedback(const GridDesc& g, const MacVelocity&
     c[a] += 0.5f;
     const CornerStencil st = corner_stencil(n, c);  // = TrilinearStencil's clamps, no libm calls
     out[a] = st.value(comp.data());
-    if (J == nullptr) continue;
+    if (inv_own_mass == nullptr) continue;
     // Feedback: the double weights of sample_face_feedback, in its corner order.
     double sum = 0, w2 = 0;
-    corner_feedback(st, J[a]->data(), &sum, &w2);
-    (*du)[a] = float(sum * inv_mass);
+    if (J != nullptr) {
+      corner_feedback(st, J[a]->data(), &sum, &w2);
+      (*du)[a] = float(sum * inv_mass);
+    } else {
+      w2 = corner_weight_squares(st);
+    }
     (*inv_own_mass)[a] = float(inv_mass * std::max(w2, 1e-12));
   }
   return out;

@@ -9,8 +9,11 @@
 #include "sim/core/parallel.h"
 #include "sim/grid/advection.h"
 #include "sim/grid/extrapolation.h"
+#include "sim/grid/two_phase.h"
+#include "sim/grid/viscosity.h"
 #include "sim/solver/face_forces.h"
 #include "sim/vulkan/device_grid.h"
+#include "sim/vulkan/grid/device_viscosity.h"
 #include "sim/vulkan/grid/grid_kernels.h"
 
 namespace bubbles::gpu {
@@ -63,6 +66,17 @@ size_t face_count(const GridDesc& g) {
   return n;
 }
 
+/// Edges of the viscosity solve's stacked edge arrays (xy, xz, yz: res + the two axes).
+size_t edge_count(const GridDesc& g) {
+  size_t n = 0;
+  for (Vec3i o : {Vec3i(1, 1, 0), Vec3i(1, 0, 1), Vec3i(0, 1, 1)}) n += DeviceField::count_of(g.res + o);
+  return n;
+}
+
+/// Water, free surface (as Simulation::viscosity_properties without two-phase): the gas
+/// side has the water's density and no viscosity.
+constexpr PhaseProperties kWater{1000.0f, 1000.0f, 1e-3f, 0.0f};
+
 }  // namespace
 
 std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOptions& opts) {
@@ -105,6 +119,27 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
     const double b_sl = 2 * F, b_mc = 4 * F + C, b_cell_sl = F + 2 * C, b_cell_mc = F + 4 * C;
     const double b_extrap = 4 * F + 4 * F;  // restore copies of u and masks (read + write), then read + write both
     const double b_forces = 4 * F, b_speed = F + C;
+    // Viscosity (device_viscosity.cpp), as the device call moves it: every dispatch and copy
+    // with each array it binds read or written once (faces F, cells C, edges E of 4 bytes;
+    // the double CG iterate 2F; masks 4 bytes a face; the reductions' partials left out).
+    // The CPU rows carry the same counts. Set-up: stack rho (2F), edge viscosities (C + E),
+    // unknown mask + Jacobi diagonal (2C + E + 3F), stack u* (2F), x = masked u* (5F).
+    const double E = double(edge_count(g)) * 4.0;
+    const double b_cell_mu = 2 * C;
+    const double b_visc_setup = 2 * F + (C + E) + (2 * C + E + 3 * F) + 2 * F + 5 * F;
+    const double b_visc_op = 5 * F + C + E;  // A x: x (2F), mask, rho, mu, edge mu read; A x written
+    const double b_visc_apply = b_visc_setup + b_visc_op + 2 * F;  // + unstack
+    // Solve: the first residual and one true-residual check (A x, then r = b - A x: 6F),
+    // per CG iteration A p (4F + C + E), the x/r update (9F) and the direction (4F), and
+    // the write-back (x read, u written, unstacked: 5F).
+    auto b_visc_solve = [&](int iterations) {
+      return b_visc_setup + 2 * (b_visc_op + 6 * F) + iterations * (4 * F + C + E + 9 * F + 4 * F) + 5 * F;
+    };
+    // The solve's row names its CG iterations (the table has no field for them).
+    auto name_solve = [&](const ViscosityResult& r) {
+      out.back().kernel = "viscosity_solve_" + std::to_string(r.iterations) + "_iter";
+      out.back().bytes = b_visc_solve(r.iterations);
+    };
     if (!ctx) {
       MacVelocity o(g), scratch(g), u = st.vel, ext(g);
       Array3f po, ps;
@@ -149,6 +184,19 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
         });
         (void)m;
       });
+      ViscositySolver visc;
+      Array3f mu;
+      MacVelocity rho;
+      compute_face_densities(g, st.phi, kWater, rho);
+      time("cell_viscosity", b_cell_mu,
+           [&] { cell_viscosity(g, st.phi, kWater.liquid_viscosity, kWater.gas_viscosity, mu); });
+      time("viscosity_apply", b_visc_apply, [&] { visc.apply(g, st.solids, mu, rho, dt, st.vel, o); });
+      ViscosityResult vr;
+      time("viscosity_solve", 0.0, [&] {
+        u = st.vel;  // a fresh u* every call (copy included in the time)
+        vr = visc.solve(g, st.solids, mu, rho, dt, u);
+      });
+      name_solve(vr);
       continue;
     }
     GridKernels k(*ctx, g);
@@ -197,6 +245,27 @@ std::vector<KernelTiming> bench_grid_kernels(Context* ctx, const KernelBenchOpti
       k.max_speed(s, vel, phi, g.dx, result);
       s.submit();
     });
+    DeviceViscositySolver visc(*ctx, g);
+    const DeviceSolids solids(*ctx, g, st.solids);
+    DeviceField mu(*ctx, res);
+    DeviceMac rho(*ctx, g);
+    visc.face_densities(s, phi, kWater, rho);
+    s.submit();
+    time("cell_viscosity", b_cell_mu, [&] {
+      visc.cell_viscosity(s, phi, kWater.liquid_viscosity, kWater.gas_viscosity, mu);
+      s.submit();
+    });
+    time("viscosity_apply", b_visc_apply, [&] {
+      visc.apply(s, solids, mu, rho, dt, vel, o);
+      s.submit();
+    });
+    ViscosityResult vr;
+    time("viscosity_solve", 0.0, [&] {
+      for (int a = 0; a < 3; ++a) s.copy(vel[a].buf, u[a].buf);  // a fresh u* every call
+      vr = visc.solve(s, solids, mu, rho, dt, u);
+      s.submit();
+    });
+    name_solve(vr);
   }
   return out;
 }

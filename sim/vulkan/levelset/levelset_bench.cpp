@@ -70,6 +70,15 @@ std::vector<KernelTiming> bench_levelset_kernels(Context* ctx, const KernelBench
     const double advect_bytes = np * (12.0 + 12.0 + 4.0) + 3.0 * cells * 4.0;
     // correct: particles read (x, y, z, r, s) and keyed, phi read + written.
     const double correct_bytes = np * (20.0 + 4.0) + cells * 8.0;
+    // reseed: particles read for s*phi and keyed (x, y, z, sign in; s*phi, flag, key out),
+    // moved twice (stable compaction, sort by cell: 20 bytes in and out each) and keyed by
+    // cell once more (12 in, 4 out); per cell phi read and two buckets (need, offset) written.
+    const double reseed_bytes = np * (16.0 + 12.0 + 2.0 * 40.0 + 16.0) + cells * (4.0 + 16.0);
+    // Reseeding alternates between the interface and its shifted copy (the motion a
+    // reseed sees in a run), so every call drops, trims and tops up buckets; the CPU and
+    // device sets take the same sequence of calls (device reseed mirrors the CPU's).
+    bool shifted = false;  // the interface of the last reseed
+    auto next_shifted = [&] { return shifted = !shifted; };
     auto add = [&](const char* kernel, const std::string& size, double seconds, double bytes) {
       out.push_back({"levelset", kernel, size, seconds, bytes, opts.repeats});
     };
@@ -84,6 +93,8 @@ std::vector<KernelTiming> bench_levelset_kernels(Context* ctx, const KernelBench
             work = phi_shift;
             pls.correct(work);
           }), correct_bytes);
+      add("pls_reseed", psize, median_seconds(opts.repeats, [&] { pls.reseed(next_shifted() ? phi_shift : sdf); }),
+          reseed_bytes);
       continue;
     }
     Stream s(*ctx);
@@ -107,6 +118,11 @@ std::vector<KernelTiming> bench_levelset_kernels(Context* ctx, const KernelBench
           s.copy(dshift.buf, dwork.buf);
           dpls.correct(s, dwork);  // submits
         }), correct_bytes);
+    DeviceField dsdf(*ctx, res);
+    dsdf.upload(sdf);
+    add("pls_reseed", psize, median_seconds(opts.repeats, [&] {
+          dpls.reseed(s, next_shifted() ? dshift : dsdf);  // submits
+        }), reseed_bytes);
   }
   return out;
 }

@@ -3,10 +3,12 @@
 #include <memory>
 #include <string>
 
+#include "sim/grid/curvature.h"
 #include "sim/grid/multigrid.h"
 #include "sim/grid/pressure_projection.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/pressure/device_projection.h"
+#include "sim/vulkan/pressure/device_surface_tension.h"
 #include "sim/vulkan/pressure/pressure_scene.h"
 
 namespace bubbles::gpu {
@@ -71,6 +73,23 @@ double project_bytes(double cells, double apply_bytes, int iterations) {
   return setup + first + it * 68.0 * cells + std::max(0.0, it - 1.0) * (apply_bytes + 32.0 * cells);
 }
 
+/// Water/air surface tension at 20 C (N/m) for the project_surface_tension row.
+constexpr float kSigmaWater = 0.0728f;
+/// Bytes of the curvature pass (level_set_curvature and its kernel): phi read, kappa
+/// written, 4 bytes each per cell (the 3^3 stencil's reuse left to the caches).
+constexpr double kCurvatureBytesPerCell = 8.0;
+
+/// The projection rows: free surface without and with surface tension (kSigmaWater; its
+/// curvature pass added to the traffic model, which leaves it out). `row(name,
+/// settings, extra_bytes)` times one row.
+template <class Row>
+void add_projection_rows(double cells, Row&& row) {
+  row("project", ProjectionSettings{}, 0.0);
+  ProjectionSettings st;
+  st.surface_tension = kSigmaWater;
+  row("project_surface_tension", st, kCurvatureBytesPerCell * cells);
+}
+
 void bench_cpu(Vec3i res, const KernelBenchOptions& o, std::vector<KernelTiming>& out) {
   const SloshTank t = make_slosh_tank(res, false, false);
   const std::string sz = size_name(res);
@@ -118,16 +137,21 @@ void bench_cpu(Vec3i res, const KernelBenchOptions& o, std::vector<KernelTiming>
       }),
       12.0 * n);
   add("mg_vcycle", median_seconds(o.repeats, [&] { mg.apply(r.data()); }), mg.bytes_per_apply());
-  PressureProjection pp;
-  MacVelocity u = t.u;
-  double bytes = 0;
-  add("project", median_seconds(o.repeats, [&] {
-        u = t.u;  // a fresh divergent velocity every call (copy included in the time)
-        pp.project(t.g, t.solids, t.phi, 0.01f, u, ProjectionSettings{});
-        bytes = pp.last_bytes_moved();
-      }),
-      0.0);
-  out.back().bytes = bytes;
+  Array3f kappa;
+  add("curvature", median_seconds(o.repeats, [&] { level_set_curvature(t.g, t.phi, kappa); }),
+      kCurvatureBytesPerCell * n);
+  add_projection_rows(n, [&](const char* k, const ProjectionSettings& ps, double extra) {
+    PressureProjection pp;
+    MacVelocity u = t.u;
+    double bytes = 0;
+    add(k, median_seconds(o.repeats, [&] {
+          u = t.u;  // a fresh divergent velocity every call (copy included in the time)
+          pp.project(t.g, t.solids, t.phi, 0.01f, u, ps);
+          bytes = pp.last_bytes_moved();
+        }),
+        0.0);
+    out.back().bytes = bytes + extra;
+  });
 }
 
 void bench_device(Context& ctx, Vec3i res, const KernelBenchOptions& o, std::vector<KernelTiming>& out) {
@@ -165,13 +189,19 @@ void bench_device(Context& ctx, Vec3i res, const KernelBenchOptions& o, std::vec
   add("cg_matvec", timed([&] { dp.apply_matrix(s, pb, qb); }), 20.0 * n);
   add("cg_dot", median_seconds(o.repeats, [&] { dp.dot_zr_now(s); }), 12.0 * n);
   add("mg_vcycle", timed([&] { mg.apply(s); }), mg.bytes_per_apply());
-  int iterations = res0.iterations;
-  add("project", median_seconds(o.repeats, [&] {
-        for (int a = 0; a < 3; ++a) s.copy(u0[a].buf, u[a].buf);
-        iterations = dp.project(s, solids, phi, 0.01f, u, ProjectionSettings{}).iterations;
-        s.submit();
-      }),
-      project_bytes(n, mg.bytes_per_apply(), iterations));
+  DeviceCurvature curvature(ctx);
+  DeviceField kappa(ctx, t.g.res);
+  add("curvature", timed([&] { curvature.record(s, t.g, phi, kappa); }), kCurvatureBytesPerCell * n);
+  add_projection_rows(n, [&](const char* k, const ProjectionSettings& ps, double extra) {
+    int iterations = res0.iterations;
+    add(k, median_seconds(o.repeats, [&] {
+          for (int a = 0; a < 3; ++a) s.copy(u0[a].buf, u[a].buf);
+          iterations = dp.project(s, solids, phi, 0.01f, u, ps).iterations;
+          s.submit();
+        }),
+        0.0);
+    out.back().bytes = project_bytes(n, mg.bytes_per_apply(), iterations) + extra;
+  });
 }
 
 }  // namespace

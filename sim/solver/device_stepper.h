@@ -1,8 +1,9 @@
 #pragma once
 /// The Vulkan backend of Simulation::step (issue 6): owns the device, the device copies of
 /// the simulation state and the kernel families, and runs the step's phases in order —
-/// on the device where a kernel family covers the phase and the scene's settings, else on
-/// the host with the fields that phase touches copied back and forth.
+/// on the device where the phase's kernel family is built (every phase of both models,
+/// viscosity, surface tension and PLS reseeding included), else on the host with the
+/// fields that phase touches copied back and forth.
 ///
 /// Residency: every state group (velocity, level set, external forces, PLS particles) has
 /// a host copy (the Simulation's members) and a device copy; a group is copied only when

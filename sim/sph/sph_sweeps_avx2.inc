@@ -53,9 +53,18 @@ inline unsigned hit_mask8(const float* px, const float* py, const float* pz, Vec
 }
 
 // Slots of list entries e..e+7; entries past count read slot t (masked by the callers).
+// One vector load (masked at the list's tail, so nothing past count is touched).
 inline void lane_slots8(const uint32_t* list, uint32_t e, uint32_t count, uint32_t t, uint32_t u[8]) {
   const uint32_t left = count - e;
-  for (uint32_t q = 0; q < 8; ++q) u[q] = q < left ? list[e + q] : t;
+  __m256i v;
+  if (left >= 8) {
+    v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(list + e));
+  } else {
+    const __m256i m = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(left)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    v = _mm256_blendv_epi8(_mm256_set1_epi32(int(t)), _mm256_maskload_epi32(reinterpret_cast<const int*>(list + e), m),
+                           m);
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(u), v);
 }
 
 // density_sum (sph_sweeps.inc), eight entries at a time.

@@ -19,19 +19,16 @@
 #include "sim/levelset/particle_level_set.h"
 #include "sim/vulkan/device_grid.h"
 #include "sim/vulkan/levelset/device_particle_level_set.h"
-#include "tests/vulkan/levelset/swirl_field.h"
+#include "tests/vulkan/levelset/levelset_test_support.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
 namespace bubbles::gpu {
 namespace {
 
-GridDesc grid_of(Vec3i res, float dx) {
-  GridDesc g;
-  g.res = res;
-  g.dx = dx;
-  g.origin = Vec3f(-0.1f, 0.05f, -0.2f);
-  return g;
-}
+using testing::expect_same_particles;
+using testing::grid_of;
+using testing::swirl;
+using testing::ulps;
 
 /// Tolerance on positions and radii, in cells. The attraction steps (at most 15) divide
 /// by |grad phi| and take a square root; a GPU may round those within 2.5 ulps (Vulkan's
@@ -40,7 +37,6 @@ GridDesc grid_of(Vec3i res, float dx) {
 /// below anything the method resolves (r_min = 0.1 dx).
 constexpr float kTol = 1e-5f;
 
-using testing::swirl;
 
 /// The (cell, sign) bucket 2*cell + (s > 0) of particle q (ParticleLevelSet's key).
 size_t bucket_of(const ParticleLevelSet& pls, size_t q) {
@@ -86,15 +82,6 @@ Fill bucket_fill(const ParticleLevelSet& pls, const Array3f& phi) {
   return f;
 }
 
-/// Distance in units in the last place (large when the signs differ).
-int64_t ulps(float a, float b) {
-  int32_t ia, ib;
-  std::memcpy(&ia, &a, 4);
-  std::memcpy(&ib, &b, 4);
-  if ((ia < 0) != (ib < 0)) return a == b ? 0 : INT64_MAX;
-  return std::llabs(int64_t(ia) - int64_t(ib));
-}
-
 /// The device set `dev` against the CPU set `cpu`, index by index (both ordered by cell).
 void expect_reseed_parity(const Context& ctx, const ParticleLevelSet& cpu, const ParticleLevelSet& dev) {
   ASSERT_EQ(dev.size(), cpu.size());
@@ -120,16 +107,6 @@ void expect_reseed_parity(const Context& ctx, const ParticleLevelSet& cpu, const
   if (ctx.info().kind == DeviceKind::Cpu) {
     EXPECT_EQ(differing, 0u);
   }
-}
-
-/// Bitwise equality (repeatability).
-void expect_same_bits(const ParticleLevelSet& a, const ParticleLevelSet& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.x(), b.x());
-  EXPECT_EQ(a.y(), b.y());
-  EXPECT_EQ(a.z(), b.z());
-  EXPECT_EQ(a.radius(), b.radius());
-  EXPECT_EQ(a.sign(), b.sign());
 }
 
 TEST(DeviceReseed, AdvectedSphereMatchesCpuReseedPerCellAndPerParticle) {
@@ -254,7 +231,7 @@ TEST(DeviceReseed, OverFullUnderFullFarAndEscapedParticlesMatchCpuAfterTwoPhaseT
     expect_reseed_parity(*ctx, cpu, back);
   }
   // Same input, same device: the same bits (integer atomics only; sorts are stable).
-  expect_same_bits(runs[0], runs[1]);
+  expect_same_particles(runs[0], runs[1]);
 }
 
 TEST(DeviceReseed, EmptySetIsSeededLikeCpu) {

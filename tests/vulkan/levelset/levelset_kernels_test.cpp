@@ -20,29 +20,16 @@
 #include "sim/vulkan/levelset/device_particle_level_set.h"
 #include "sim/vulkan/levelset/device_reinitializer.h"
 #include "sim/vulkan/levelset/particle_binning.h"
-#include "tests/vulkan/levelset/swirl_field.h"
+#include "tests/vulkan/levelset/levelset_test_support.h"
 #include "tests/vulkan/vulkan_test_context.h"
 
 namespace bubbles::gpu {
 namespace {
 
-GridDesc grid_of(Vec3i res, float dx) {
-  GridDesc g;
-  g.res = res;
-  g.dx = dx;
-  g.origin = Vec3f(-0.1f, 0.05f, -0.2f);
-  return g;
-}
-
-/// Distance in units in the last place between two floats of the same sign (large when
-/// the signs differ), for reporting.
-int64_t ulps(float a, float b) {
-  int32_t ia, ib;
-  std::memcpy(&ia, &a, 4);
-  std::memcpy(&ib, &b, 4);
-  if ((ia < 0) != (ib < 0)) return a == b ? 0 : INT64_MAX;
-  return std::llabs(int64_t(ia) - int64_t(ib));
-}
+using testing::expect_same_particles;
+using testing::grid_of;
+using testing::swirl;
+using testing::ulps;
 
 struct FieldDiff {
   int64_t max_ulps = 0;
@@ -159,16 +146,6 @@ TEST(LevelsetReinitialize, SlabWithOneCellInZMatchesCpuBitForBit) {
   expect_reinit_parity(*ctx, g, phi, 5);
 }
 
-using testing::swirl;
-
-void expect_same_particles(const ParticleLevelSet& a, const ParticleLevelSet& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.x(), b.x());
-  EXPECT_EQ(a.y(), b.y());
-  EXPECT_EQ(a.z(), b.z());
-  EXPECT_EQ(a.radius(), b.radius());
-  EXPECT_EQ(a.sign(), b.sign());
-}
 
 void expect_same_escaped(const std::vector<EscapedParticle>& a, const std::vector<EscapedParticle>& b) {
   ASSERT_EQ(a.size(), b.size());

@@ -157,6 +157,24 @@ void Simulation::sync_to_host() {
 
 const Array3f& Simulation::pressure() const { return projection_->pressure(); }
 
+double Simulation::kinetic_energy() const {
+  const double cell = double(grid_.cell_volume()) * double(scene_.solver.density);
+  double e = 0;
+  for (int k = 0; k < grid_.res.z; ++k)
+    for (int j = 0; j < grid_.res.y; ++j)
+      for (int i = 0; i < grid_.res.x; ++i) {
+        if (!(phi_(i, j, k) < 0.0f) || solids_.cell_solid(i, j, k)) continue;
+        const Vec3f u = cell_velocity(vel_, i, j, k);
+        e += 0.5 * cell * double(dot(u, u));
+      }
+  if (bubbles_)
+    for (size_t n = 0; n < bubbles_->particles().size(); ++n) {
+      const Vec3f v = bubbles_->particles().velocity(n);
+      e += 0.5 * double(bubbles_->effective_mass_of(n)) * double(dot(v, v));
+    }
+  return e;
+}
+
 double Simulation::max_speed() const {
   // Cell-centre speed over cells in or next to water (phi < dx).
   const float near = two_phase() ? std::numeric_limits<float>::infinity() : grid_.dx;

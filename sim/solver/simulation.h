@@ -143,6 +143,10 @@ class Simulation {
   /// Max |u| (m/s) at cell centres in or next to water (free surface) or anywhere
   /// (two-phase, where the air moves too).
   double max_speed() const;
+  /// Kinetic energy (J) of the water, 1/2 rho_w |u|^2 dx^3 over water cells (phi < 0, not
+  /// solid, u at cell centres), plus that of the SPH bubbles, sum 1/2 m_eff |v|^2 (m_eff
+  /// with added mass, the mass the bubbles' equation of motion uses, bubble_forces.h).
+  double kinetic_energy() const;
   bool two_phase() const { return scene_.solver.model == FluidModel::TwoPhase; }
   /// The backend the steps run on.
   Backend backend() const { return backend_; }

@@ -273,33 +273,6 @@ const std::vector<StressCase>& stress_cases() {
   return cases;
 }
 
-/// Grid kinetic energy (J): 1/2 rho_w |u|^2 dx^3 over water cells (phi < 0, not solid),
-/// u at cell centres.
-double water_kinetic_energy(const Simulation& sim) {
-  const GridDesc& g = sim.grid();
-  const double cell = double(g.cell_volume()) * double(sim.scene().solver.density);
-  double e = 0;
-  for (int k = 0; k < g.res.z; ++k)
-    for (int j = 0; j < g.res.y; ++j)
-      for (int i = 0; i < g.res.x; ++i) {
-        if (!(sim.phi()(i, j, k) < 0.0f) || sim.solids().cell_solid(i, j, k)) continue;
-        const Vec3f u = cell_velocity(sim.velocity(), i, j, k);
-        e += 0.5 * cell * double(dot(u, u));
-      }
-  return e;
-}
-
-/// Bubble kinetic energy (J): sum 1/2 m_eff |v|^2 (m_eff with added mass, the mass the
-/// bubble's equation of motion uses, bubble_forces.h).
-double bubble_kinetic_energy(const BubbleSystem& b) {
-  double e = 0;
-  for (size_t n = 0; n < b.particles().size(); ++n) {
-    const Vec3f v = b.particles().velocity(n);
-    e += 0.5 * double(b.effective_mass_of(n)) * double(dot(v, v));
-  }
-  return e;
-}
-
 bool all_finite(const Array3f& a) {
   for (size_t n = 0; n < a.count(); ++n)
     if (!std::isfinite(a[n])) return false;
@@ -344,7 +317,7 @@ nlohmann::json run_one(const StressCase& c, int steps) {
     v0 = sim.reference_volume();
     auto sample = [&] {
       nan_seen = nan_seen || state_has_nan(sim);
-      const double e = water_kinetic_energy(sim) + (sim.bubbles() ? bubble_kinetic_energy(*sim.bubbles()) : 0.0);
+      const double e = sim.kinetic_energy();
       if (std::isfinite(e)) ke_max = std::max(ke_max, e);
       else nan_seen = true;
     };

@@ -35,27 +35,6 @@ Scene bubble_tank(int nx, int ny, int nz, float dx, float depth) {
   return s;
 }
 
-/// Total kinetic energy (J): bubbles (m_eff v^2 / 2) plus water (rho dx^3 |u|^2 / 2 over
-/// cells with phi < 0, u at cell centres).
-double kinetic_energy(const Simulation& sim) {
-  const BubbleSystem& b = *sim.bubbles();
-  double e = 0;
-  for (size_t n = 0; n < b.particles().size(); ++n) {
-    const Vec3f v = b.particles().velocity(n);
-    e += 0.5 * double(b.effective_mass_of(n)) * double(dot(v, v));
-  }
-  const GridDesc& g = sim.grid();
-  const double cell = double(g.cell_volume()) * sim.scene().solver.density;
-  for (int k = 0; k < g.res.z; ++k)
-    for (int j = 0; j < g.res.y; ++j)
-      for (int i = 0; i < g.res.x; ++i) {
-        if (!(sim.phi()(i, j, k) < 0.0f)) continue;
-        const Vec3f u = cell_velocity(sim.velocity(), i, j, k);
-        e += 0.5 * cell * double(dot(u, u));
-      }
-  return e;
-}
-
 /// Upper bound (J) on the energy buoyancy can put into the system: every bubble rising
 /// the whole domain height H against nothing, sum of (rho_w - rho_a) |g| V H.
 double buoyancy_work_bound(const Simulation& sim) {
@@ -162,7 +141,7 @@ TEST(SimulationBubbles, SubGridAirPocketBecomesBubblesWithItsVolume) {
 /// E_kin(t) <= E_kin(0) + E_extra + buoyancy work bound (every bubble rising the full
 /// height), E_extra covering stored SPH potential energy the case puts in.
 void expect_stable(Simulation& sim, int frames, double e_extra = 0.0) {
-  const double e0 = kinetic_energy(sim) + e_extra + buoyancy_work_bound(sim);
+  const double e0 = sim.kinetic_energy() + e_extra + buoyancy_work_bound(sim);
   const GridDesc& g = sim.grid();
   for (int f = 0; f < frames; ++f) {
     sim.advance_frame();
@@ -177,7 +156,7 @@ void expect_stable(Simulation& sim, int frames, double e_extra = 0.0) {
       const Vec3f c = (x - g.origin) / g.dx;
       ASSERT_FALSE(sim.solids().cell_solid(int(c.x), int(c.y), int(c.z))) << "bubble " << n << " in an obstacle";
     }
-    EXPECT_LE(kinetic_energy(sim), e0) << "frame " << f + 1;
+    EXPECT_LE(sim.kinetic_energy(), e0) << "frame " << f + 1;
   }
 }
 
